@@ -55,8 +55,10 @@ std::string siteName(const ContactSite& site);
 
 /// Tolerances of contact checks, mm and degrees (docs/handshapes.md).
 struct ContactSettings {
-  /// Overlap two touching surfaces may show: skin and pulp yield about a
-  /// millimetre under light contact; the same number bounds collisions.
+  /// Overlap two touching surfaces may show: skin and pulp yield a millimetre
+  /// or two under light contact, and the paper's convergence twists leave the
+  /// middle phalanges of a full fist 1.3-1.4 mm into each other. The same
+  /// number bounds collisions (validity.h).
   double touch_tolerance_mm = 1.5;
   /// Largest gap that still counts as touching.
   double max_touch_gap_mm = 1.0;
