@@ -3,7 +3,9 @@
 #include "handshape/library/library_report.h"
 
 #include "handshape/library/asl_lex.h"
+#include "handshape/library/distance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -50,7 +52,7 @@ std::string contactsCell(const LibraryEntry& e) {
     if (!out.empty()) out += "; ";
     out += siteName(c.a) + " – " + siteName(c.b);
     if (c.min_gap_mm)
-      out += " (" + fixed(*c.min_gap_mm, 0) + "…" + fixed(*c.max_gap_mm, 0) + " mm)";
+      out += " (" + fixed(*c.min_gap_mm, 1) + "…" + fixed(*c.max_gap_mm, 1) + " mm)";
   }
   return out.empty() ? "—" : cell(out);
 }
@@ -97,6 +99,38 @@ LibraryReport libraryReport(const HandModel& model, const HandshapeLibrary& libr
       s +=
           "| `" + e.id + "` | " + e.group + " | " + namesCell(e) + " | " + contactsCell(e) + " |\n";
     s += "\n" + std::to_string(library.entries().size()) + " entries.\n";
+  }
+
+  // Distinct: the closest pairs that do not declare a shared handshape.
+  {
+    struct Pair {
+      HandshapeDistance d;
+      const LibraryEntry* a;
+      const LibraryEntry* b;
+    };
+    std::vector<Pair> pairs;
+    const auto& entries = library.entries();
+    for (std::size_t i = 0; i < entries.size(); ++i)
+      for (std::size_t j = i + 1; j < entries.size(); ++j) {
+        const LibraryEntry &a = entries[i], &b = entries[j];
+        const std::string& base_a = a.same_handshape_as.empty() ? a.id : a.same_handshape_as;
+        const std::string& base_b = b.same_handshape_as.empty() ? b.id : b.same_handshape_as;
+        if (base_a == base_b) continue;
+        pairs.push_back(
+            {handshapeDistance(model, a.handshape.controls, b.handshape.controls), &a, &b});
+      }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& x, const Pair& y) { return x.d.max_mm < y.d.max_mm; });
+    std::string& s = r.distinct;
+    s += "Threshold " + fixed(settings.distinct_threshold_mm, 1) +
+         " mm at the most-moved landmark; " + std::to_string(pairs.size()) +
+         " pairs compared. The closest:\n\n";
+    s += "| pair | largest landmark distance | at | mean |\n|---|---|---|---|\n";
+    for (std::size_t k = 0; k < pairs.size() && k < 8; ++k)
+      s += "| `" + pairs[k].a->id + "` / `" + pairs[k].b->id + "` | " +
+           fixed(pairs[k].d.max_mm, 1) + " mm | " +
+           std::string(kLandmarkNames[index(pairs[k].d.farthest)]) + " | " +
+           fixed(pairs[k].d.mean_mm, 1) + " mm |\n";
   }
 
   // Coverage.
@@ -181,10 +215,11 @@ LibraryReport libraryReport(const HandModel& model, const HandshapeLibrary& libr
 }
 
 std::vector<std::string_view> reportSectionNames() {
-  return {"inventory", "coverage", "agreement"};
+  return {"distinct", "inventory", "coverage", "agreement"};
 }
 
 const std::string& reportSection(const LibraryReport& report, std::string_view section) {
+  if (section == "distinct") return report.distinct;
   if (section == "inventory") return report.inventory;
   if (section == "coverage") return report.coverage;
   HANDSHAPE_ASSERT(section == "agreement", "unknown report section");

@@ -44,6 +44,7 @@ struct AgreementSummary {
 struct LibraryReport {
   std::string inventory;  ///< every entry: id, group, names, contacts
   std::string coverage;   ///< the ASL-LEX coverage figure and the missing codes
+  std::string distinct;   ///< the closest pairs of entries against the threshold
   std::string agreement;  ///< the SLPAA agreement table and every explanation
   AslLexCoverage aslLex;
   AgreementSummary summary;
@@ -51,7 +52,8 @@ struct LibraryReport {
 LibraryReport libraryReport(const HandModel& model, const HandshapeLibrary& library,
                             const CheckSettings& settings = {});
 
-/// The section names, in document order: "inventory", "coverage", "agreement".
+/// The section names, in document order: "distinct", "inventory", "coverage",
+/// "agreement".
 std::vector<std::string_view> reportSectionNames();
 const std::string& reportSection(const LibraryReport& report, std::string_view section);
 

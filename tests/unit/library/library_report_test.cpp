@@ -48,7 +48,7 @@ TEST(LibraryReport, MissingMarkersAreErrorsNamingThem) {
   const LibraryReport r = libraryReport(HandModel::standard(), tiny());
   const Result<std::string> none = updateGeneratedSections("no markers here", r);
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().find("BEGIN GENERATED: inventory"), std::string::npos);
+  EXPECT_NE(none.error().find("BEGIN GENERATED: distinct"), std::string::npos);
   const Result<std::string> open =
       generatedSection("<!-- BEGIN GENERATED: coverage -->\nunclosed", "coverage");
   EXPECT_FALSE(open.ok());
