@@ -13,3 +13,9 @@ target_include_directories(kinematics_benchmark PRIVATE
 target_link_libraries(kinematics_benchmark PRIVATE
   handshape::handshape benchmark::benchmark handshape::kdl mujoco::mujoco)
 handshape_set_warnings(kinematics_benchmark)
+
+# The handshape library: check and contact solver.
+add_executable(library_benchmark library_benchmark.cpp)
+target_link_libraries(library_benchmark PRIVATE handshape::handshape handshape::contact_solver
+                                                benchmark::benchmark)
+handshape_set_warnings(library_benchmark)
