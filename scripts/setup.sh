@@ -11,6 +11,11 @@ debian_packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
+  # Hand mesh, offscreen rendering and charts (docs/rendering.md)
+  libmeshoptimizer-dev                          # vertex-cache ordering of the hand mesh
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri   # EGL surfaceless + OpenGL (llvmpipe)
+  libpng-dev                                    # PNG images
+  libfreetype-dev fonts-dejavu-core             # chart labels
 )
 
 missing=()

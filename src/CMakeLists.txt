@@ -8,6 +8,12 @@ add_library(handshape
   kinematics/landmarks_batch.cpp
   formats/handshape_json.cpp
   formats/pose_json.cpp
+  mesh/decimate.cpp
+  mesh/hand_field.cpp
+  mesh/hand_mesh.cpp
+  mesh/marching_tetrahedra.cpp
+  mesh/mesh_checks.cpp
+  skinning/skinning.cpp
 )
 add_library(handshape::handshape ALIAS handshape)
 target_include_directories(handshape PUBLIC
@@ -15,4 +21,24 @@ target_include_directories(handshape PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(handshape PUBLIC cxx_std_20)
 target_link_libraries(handshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# The mesh builder simplifies with meshoptimizer (Debian libmeshoptimizer-dev).
+find_package(meshoptimizer REQUIRED)
+target_link_libraries(handshape PRIVATE meshoptimizer::meshoptimizer)
+# The skinning loops are vectorised with `omp simd` (no OpenMP runtime) and
+# need sqrt/div without errno to vectorise.
+set_source_files_properties(skinning/skinning.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 handshape_set_warnings(handshape)
+
+# Rendering: a separate library so that the model does not depend on OpenGL.
+# EGL + libglvnd's libOpenGL (Debian libegl-dev, libopengl-dev; Mesa's
+# libegl-mesa0 and libgl1-mesa-dri at run time), libpng for PNG files.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(PNG REQUIRED)
+add_library(handshape_render
+  render/camera.cpp
+  render/image.cpp
+  render/renderer.cpp
+)
+add_library(handshape::render ALIAS handshape_render)
+target_link_libraries(handshape_render PUBLIC handshape PRIVATE OpenGL::OpenGL OpenGL::EGL PNG::PNG)
+handshape_set_warnings(handshape_render)

@@ -1,0 +1,58 @@
+#pragma once
+// Offscreen OpenGL rendering of a skinned hand (docs/rendering.md,
+// "Renderer"). EGL with Mesa's surfaceless platform, an OpenGL 3.3 core
+// context and a multisampled framebuffer: no display, no window system. On a
+// machine without a GPU Mesa renders with llvmpipe.
+//
+// One Renderer owns one GL context; it is not thread-safe. Create it once and
+// render many images with it.
+
+#include "handshape/core/result.h"
+#include "handshape/mesh/hand_mesh.h"
+#include "handshape/render/camera.h"
+#include "handshape/render/image.h"
+#include "handshape/skinning/skinning.h"
+
+#include <memory>
+#include <span>
+
+namespace handshape {
+
+/// How the hand looks. Colours are sRGB, 0..1.
+struct RenderStyle {
+  Eigen::Vector3f skin{0.87f, 0.66f, 0.55f};
+  Eigen::Vector3f nail{0.88f, 0.66f, 0.62f};
+  Eigen::Vector3f background_top{0.93f, 0.94f, 0.96f};
+  Eigen::Vector3f background_bottom{0.80f, 0.82f, 0.86f};
+  /// Multisampling (1 = off). 4 is smooth at 512 px.
+  int samples = 4;
+};
+
+class Renderer {
+ public:
+  /// Opens a surfaceless EGL display and an OpenGL 3.3 core context. Fails
+  /// with a message when EGL or OpenGL is unavailable.
+  static Result<std::unique_ptr<Renderer>> create();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Uploads a mesh's triangles and per-vertex material (replacing the
+  /// previous one). Vertices come per pose through draw().
+  void setMesh(const HandMesh& mesh);
+
+  /// Renders the skinned vertices of the current mesh (same count and order)
+  /// seen by `camera`.
+  Result<Image> draw(const SkinnedVertices& vertices, const Camera& camera,
+                     const RenderStyle& style = {});
+
+  /// "vendor / renderer / version" of the GL context, for reports.
+  std::string description() const;
+
+ private:
+  struct Impl;
+  explicit Renderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace handshape

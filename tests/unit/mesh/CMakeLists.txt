@@ -1,0 +1,1 @@
+handshape_add_test(mesh_test hand_mesh_test.cpp)

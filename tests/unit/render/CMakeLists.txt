@@ -1,0 +1,1 @@
+handshape_add_test(render_test render_test.cpp LIBS handshape::render)

@@ -1,0 +1,1 @@
+handshape_add_test(skinning_test skinning_test.cpp)
