@@ -1,1 +1,2 @@
 
+add_subdirectory(render)  # skinning and rendering benchmarks (bench/render)
