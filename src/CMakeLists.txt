@@ -31,14 +31,18 @@ handshape_set_warnings(handshape)
 
 # Rendering: a separate library so that the model does not depend on OpenGL.
 # EGL + libglvnd's libOpenGL (Debian libegl-dev, libopengl-dev; Mesa's
-# libegl-mesa0 and libgl1-mesa-dri at run time), libpng for PNG files.
+# libegl-mesa0 and libgl1-mesa-dri at run time), libpng for PNG files,
+# FreeType for chart labels (libfreetype-dev, fonts-dejavu-core).
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
 add_library(handshape_render
   render/camera.cpp
+  render/chart.cpp
+  render/hand_renderer.cpp
   render/image.cpp
   render/renderer.cpp
 )
 add_library(handshape::render ALIAS handshape_render)
-target_link_libraries(handshape_render PUBLIC handshape PRIVATE OpenGL::OpenGL OpenGL::EGL PNG::PNG)
+target_link_libraries(handshape_render PUBLIC handshape PRIVATE OpenGL::OpenGL OpenGL::EGL PNG::PNG Freetype::Freetype)
 handshape_set_warnings(handshape_render)

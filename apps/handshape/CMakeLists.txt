@@ -1,4 +1,4 @@
-add_executable(handshape_cli main.cpp commands.cpp)
+add_executable(handshape_cli main.cpp commands.cpp render_commands.cpp)
 set_target_properties(handshape_cli PROPERTIES OUTPUT_NAME handshape)
-target_link_libraries(handshape_cli PRIVATE handshape::handshape CLI11::CLI11)
+target_link_libraries(handshape_cli PRIVATE handshape::handshape handshape::render CLI11::CLI11)
 handshape_set_warnings(handshape_cli)

@@ -2,10 +2,11 @@
 // settings of commands.h and calls one run function.
 
 #include <CLI/CLI.hpp>
-#include <map>
-#include <string>
 
 #include "commands.h"
+#include "render_commands.h"
+#include <map>
+#include <string>
 
 int main(int argc, char** argv) {
   using namespace handshape;
@@ -27,7 +28,52 @@ int main(int argc, char** argv) {
       app.add_subcommand("model", "Print the model: geometry, rest frames, twists q_i, limits");
   model_cmd->add_flag("--compact", model.output.compact, "print one-line JSON");
 
+  // ---- render, chart (render_commands.h) ----
+  cli::RenderSettings render;
+  cli::ChartSettings chart;
+  std::string render_view = "signer", render_hand, chart_view = "signer", chart_hand;
+  CLI::App* render_cmd = app.add_subcommand("render", "Render a handshape to a PNG image");
+  render_cmd
+      ->add_option("shape", render.shape, "handshape file (.json, - for stdin) or library name")
+      ->required();
+  render_cmd->add_option("-o,--output", render.output, "PNG file to write")->required();
+  const auto views = CLI::IsMember({"signer", "palm", "back", "side", "orbit"});
+  render_cmd->add_option("--view", render_view, "signer, palm, back, side or orbit")
+      ->default_val("signer")
+      ->check(views);
+  render_cmd->add_option("--azimuth", render.image.view.azimuth_deg,
+                         "orbit: degrees from the palm toward the thumb side");
+  render_cmd->add_option("--elevation", render.image.view.elevation_deg,
+                         "orbit: degrees above the hand's centre");
+  render_cmd->add_option("--size", render.image.size, "image size in pixels (square)")
+      ->default_val(512);
+  render_cmd->add_option("--hand", render_hand, "override the file's hand")
+      ->check(CLI::IsMember({"left", "right"}));
+  render_cmd->add_option("--landmarks", render.landmarks,
+                         "also write the 21 landmarks projected by the same camera (JSON)");
+  CLI::App* chart_cmd =
+      app.add_subcommand("chart", "Render a labelled grid of handshapes to a PNG image");
+  chart_cmd->add_option("-o,--output", chart.output, "PNG file to write")->required();
+  chart_cmd->add_option("--dir", chart.dir, "chart the handshape files in this folder");
+  chart_cmd->add_option("--filter", chart.filter, "only shapes whose id or name contains this");
+  chart_cmd->add_option("--view", chart_view, "signer, palm, back, side or orbit")
+      ->default_val("signer")
+      ->check(views);
+  chart_cmd->add_option("--size", chart.image.size, "pixels per handshape")->default_val(224);
+  chart_cmd->add_option("--columns", chart.columns, "columns (default: about square)");
+  chart_cmd->add_option("--hand", chart_hand, "draw every shape with this hand")
+      ->check(CLI::IsMember({"left", "right"}));
+  // ---- end render, chart ----
+
   CLI11_PARSE(app, argc, argv);
+
+  if (*render_cmd || *chart_cmd) {
+    render.image.view.view = parseView(render_view).value();  // checked by IsMember
+    chart.image.view.view = parseView(chart_view).value();
+    if (!render_hand.empty()) render.image.side = render_hand == "left" ? Side::Left : Side::Right;
+    if (!chart_hand.empty()) chart.image.side = chart_hand == "left" ? Side::Left : Side::Right;
+    return *render_cmd ? cli::runRender(render) : cli::runChart(chart);
+  }
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;

@@ -92,11 +92,12 @@ Vec3 Camera::project(const Vec3& world) const {
 }
 
 Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height) {
-  const double HL = model.handLength(), HB = model.handBreadth();
+  const double HL = model.handLength();
   const double mirror = side == Side::Left ? -1.0 : 1.0;
-  // The hand's middle: between the pinky and index knuckles across, a little
-  // below the knuckle line along the fingers.
-  const Vec3 target(0, mirror * -0.08 * HB, 0.45 * HL);
+  // The hand's middle: on the middle finger's line across (a thumb held out
+  // reaches as far from it as the fingertips do), a little below the
+  // knuckle line along the fingers.
+  const Vec3 target(0, 0, 0.45 * HL);
   const Angles a = viewAngles(s);
   const double az = toRadians(a.azimuth * mirror), el = toRadians(a.elevation);
   const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));

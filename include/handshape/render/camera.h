@@ -40,8 +40,9 @@ struct ViewSettings {
   /// about 70 cm away.
   double fov_deg = 25;
   /// Zoom: radius of the sphere around the hand's centre that fills the image
-  /// height, as a fraction of hand length.
-  double frame_per_hl = 0.62;
+  /// height, as a fraction of hand length. 0.72 keeps a thumb held straight
+  /// out (L, Y) in the frame.
+  double frame_per_hl = 0.72;
 };
 
 /// A pinhole camera: world (palm frame, mm) to image pixels.

@@ -1,0 +1,202 @@
+#include "render_commands.h"
+
+#include "handshape/core/file_io.h"
+#include "handshape/formats/pose_json.h"
+#include "handshape/render/chart.h"
+#include "handshape/render/hand_renderer.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <iostream>
+
+namespace handshape::cli {
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+Result<Handshape> loadFile(const std::string& path) {
+  const std::string shown = path == "-" ? "<stdin>" : path;
+  Result<std::string> text = readTextFile(path);
+  if (!text) return Error{"cannot load " + shown + ": " + text.error()};
+  Result<Handshape> shape = parseHandshape(text.value());
+  if (!shape) return Error{"cannot load " + shown + ": " + shape.error()};
+  return shape;
+}
+
+// A FILE if it is "-", ends in .json or exists; a library NAME otherwise.
+Result<Handshape> resolveShape(const std::string& arg, const HandshapeCatalog& catalog) {
+  const bool file = arg == "-" || arg.ends_with(".json") || std::filesystem::exists(arg);
+  if (file) return loadFile(arg);
+  if (catalog.find) return catalog.find(arg);
+  return Error{"'" + arg +
+               "' is not a file, and no handshape library is connected to look names up; pass a "
+               "handshape/1 file (e.g. tests/data/shapes/b.json)"};
+}
+
+nlohmann::json landmarksJson(const HandshapeRenderer::Output& out, Side side,
+                             const ViewSettings& view) {
+  nlohmann::json pixels = nlohmann::json::array(), depth = nlohmann::json::array(),
+                 world = nlohmann::json::array();
+  for (const Vec3& p : out.pose.landmarks) {
+    const Vec3 px = out.camera.project(p);
+    pixels.push_back({px.x(), px.y()});
+    depth.push_back(px.z());
+    world.push_back({p.x(), p.y(), p.z()});
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (std::string_view n : kLandmarkNames) names.push_back(n);
+  return {{"format", "handshape-landmarks-2d/1"},
+          {"image", {{"width", out.camera.width}, {"height", out.camera.height}}},
+          {"hand", name(side)},
+          {"view", name(view.view)},
+          {"landmark_names", names},
+          {"pixels", pixels},
+          {"depth_mm", depth},
+          {"landmarks_mm", world},
+          {"eye_mm", {out.camera.eye.x(), out.camera.eye.y(), out.camera.eye.z()}},
+          {"clamped", clampsJson(out.clamps)}};
+}
+
+void warnClamps(const ClampReport& clamps, std::string_view what) {
+  for (const ClampedControl& c : clamps)
+    std::cerr << "warning: " << what << ": " << name(c.control) << " clamped from " << c.asked
+              << " to " << c.used << '\n';
+}
+
+Result<std::unique_ptr<HandshapeRenderer>> openRenderer() {
+  Result<std::unique_ptr<HandshapeRenderer>> r = HandshapeRenderer::create(HandModel::standard());
+  if (!r) return Error{"cannot render: " + r.error()};
+  return r;
+}
+
+}  // namespace
+
+HandshapeCatalog handshapeCatalog() {
+  // The handshape library connects here when it merges, e.g.
+  //   return {.find = [](std::string_view n) { return library().find(n); },
+  //           .all = [] { return library().all(); }};
+  return {};
+}
+
+int runRender(const RenderSettings& settings) {
+  Result<Handshape> shape = resolveShape(settings.shape, handshapeCatalog());
+  if (!shape) {
+    std::cerr << "Error: " << shape.error() << '\n';
+    return kExitBadInput;
+  }
+  if (settings.image.size < 16 || settings.image.size > 4096) {
+    std::cerr << "Error: --size must be between 16 and 4096 pixels\n";
+    return kExitBadInput;
+  }
+  Result<std::unique_ptr<HandshapeRenderer>> renderer = openRenderer();
+  if (!renderer) {
+    std::cerr << "Error: " << renderer.error() << '\n';
+    return kExitBadInput;
+  }
+  const Side side = settings.image.side.value_or(shape.value().side);
+  Result<HandshapeRenderer::Output> out = renderer.value()->render(
+      shape.value().controls, side, settings.image.view, settings.image.size, settings.image.size);
+  if (!out) {
+    std::cerr << "Error: " << out.error() << '\n';
+    return kExitBadInput;
+  }
+  warnClamps(out.value().clamps, settings.shape);
+  if (Status s = writePng(out.value().image, settings.output); !s) {
+    std::cerr << "Error: cannot write " << settings.output << ": " << s.error() << '\n';
+    return kExitBadInput;
+  }
+  if (!settings.landmarks.empty()) {
+    const std::string text = landmarksJson(out.value(), side, settings.image.view).dump(2) + "\n";
+    if (Status s = writeFileAtomic(settings.landmarks, text); !s) {
+      std::cerr << "Error: cannot write " << settings.landmarks << ": " << s.error() << '\n';
+      return kExitBadInput;
+    }
+  }
+  return kExitOk;
+}
+
+int runChart(const ChartSettings& settings) {
+  std::vector<std::pair<std::string, Handshape>> shapes;
+  if (!settings.dir.empty()) {
+    std::error_code ec;
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(settings.dir, ec))
+      if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+    if (ec) {
+      std::cerr << "Error: cannot list " << settings.dir << ": " << ec.message() << '\n';
+      return kExitBadInput;
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      Result<Handshape> s = loadFile(f.string());
+      if (!s) {
+        std::cerr << "Error: " << s.error() << '\n';
+        return kExitBadInput;
+      }
+      shapes.emplace_back(f.stem().string(), std::move(s).value());
+    }
+  } else {
+    const HandshapeCatalog catalog = handshapeCatalog();
+    if (!catalog.all) {
+      std::cerr << "Error: no handshape library is connected yet; chart a folder of handshape "
+                   "files with --dir (e.g. --dir tests/data/shapes)\n";
+      return kExitBadInput;
+    }
+    shapes = catalog.all();
+  }
+  if (!settings.filter.empty()) {
+    const std::string f = lower(settings.filter);
+    std::erase_if(shapes, [&](const auto& s) {
+      return lower(s.first).find(f) == std::string::npos &&
+             lower(s.second.name).find(f) == std::string::npos;
+    });
+  }
+  if (shapes.empty()) {
+    std::cerr << "Error: no handshape matches" << (settings.filter.empty() ? "" : " the filter")
+              << '\n';
+    return kExitBadInput;
+  }
+  if (settings.image.size < 32 || settings.image.size > 2048) {
+    std::cerr << "Error: --size must be between 32 and 2048 pixels\n";
+    return kExitBadInput;
+  }
+  Result<std::unique_ptr<HandshapeRenderer>> renderer = openRenderer();
+  if (!renderer) {
+    std::cerr << "Error: " << renderer.error() << '\n';
+    return kExitBadInput;
+  }
+  std::vector<ChartCell> cells;
+  for (const auto& [id, shape] : shapes) {
+    const Side side = settings.image.side.value_or(shape.side);
+    Result<HandshapeRenderer::Output> out = renderer.value()->render(
+        shape.controls, side, settings.image.view, settings.image.size, settings.image.size);
+    if (!out) {
+      std::cerr << "Error: " << id << ": " << out.error() << '\n';
+      return kExitBadInput;
+    }
+    warnClamps(out.value().clamps, id);
+    cells.push_back({std::move(out).value().image, id, shape.name});
+  }
+  const std::string heading =
+      std::to_string(cells.size()) + " handshapes, " + std::string(name(settings.image.view.view)) +
+      " view" +
+      (settings.image.side ? ", " + std::string(name(*settings.image.side)) + " hand" : "");
+  Result<Image> chart = composeChart(cells, {.columns = settings.columns, .heading = heading});
+  if (!chart) {
+    std::cerr << "Error: " << chart.error() << '\n';
+    return kExitBadInput;
+  }
+  if (Status s = writePng(chart.value(), settings.output); !s) {
+    std::cerr << "Error: cannot write " << settings.output << ": " << s.error() << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace handshape::cli

@@ -1,0 +1,119 @@
+// `handshape render` and `handshape chart` as a user runs them.
+
+#include "handshape/core/file_io.h"
+#include "handshape/render/image.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace handshape {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("handshape_render_cli_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs the CLI with `args`; returns its exit code, stderr in `err`.
+  int run(const std::string& args, std::string* err = nullptr) {
+    const fs::path err_file = dir_ / "stderr.txt";
+    const std::string cmd = std::string(HANDSHAPE_CLI) + " " + args + " 2>" + err_file.string();
+    const int status = std::system(cmd.c_str());
+    if (err != nullptr) *err = readTextFile(err_file.string()).value();
+    return WEXITSTATUS(status);
+  }
+  static std::string shape(const std::string& id) {
+    return std::string(HANDSHAPE_SHAPES_DIR) + "/" + id + ".json";
+  }
+  fs::path dir_;
+};
+
+TEST_F(RenderCli, RendersAFileWithItsLandmarks) {
+  const fs::path png = dir_ / "l.png", json = dir_ / "l.json";
+  ASSERT_EQ(run("render " + shape("l") + " -o " + png.string() +
+                " --size 160 --view palm --landmarks " + json.string()),
+            0);
+  const Result<Image> image = decodePng(readTextFile(png.string()).value());
+  ASSERT_TRUE(image.ok()) << image.error();
+  EXPECT_EQ(image.value().width, 160);
+  EXPECT_EQ(image.value().height, 160);
+  const nlohmann::json j = nlohmann::json::parse(readTextFile(json.string()).value());
+  EXPECT_EQ(j["format"], "handshape-landmarks-2d/1");
+  EXPECT_EQ(j["view"], "palm");
+  ASSERT_EQ(j["pixels"].size(), 21u);
+  // The L's index tip is above its wrist, and its thumb tip to the viewer's
+  // right (a right hand seen from the palm).
+  const auto& px = j["pixels"];
+  EXPECT_LT(px[8][1].get<double>(), px[0][1].get<double>());
+  EXPECT_GT(px[4][0].get<double>(), px[0][0].get<double>());
+  for (const auto& p : px) {
+    EXPECT_GE(p[0].get<double>(), 0.0);
+    EXPECT_LE(p[0].get<double>(), 160.0);
+  }
+}
+
+TEST_F(RenderCli, LeftHandMirrorsTheLandmarks) {
+  const fs::path r = dir_ / "r.json", l = dir_ / "l.json";
+  ASSERT_EQ(run("render " + shape("v") + " -o " + (dir_ / "r.png").string() +
+                " --size 100 --landmarks " + r.string()),
+            0);
+  ASSERT_EQ(run("render " + shape("v") + " -o " + (dir_ / "l.png").string() +
+                " --size 100 --hand left --landmarks " + l.string()),
+            0);
+  const auto jr = nlohmann::json::parse(readTextFile(r.string()).value());
+  const auto jl = nlohmann::json::parse(readTextFile(l.string()).value());
+  EXPECT_EQ(jl["hand"], "left");
+  for (std::size_t i = 0; i < 21; ++i) {
+    EXPECT_NEAR(jl["pixels"][i][0].get<double>(), 100.0 - jr["pixels"][i][0].get<double>(), 1e-6);
+    EXPECT_NEAR(jl["pixels"][i][1].get<double>(), jr["pixels"][i][1].get<double>(), 1e-6);
+  }
+}
+
+TEST_F(RenderCli, NamesNeedTheLibraryAndSaySo) {
+  std::string err;
+  EXPECT_EQ(run("render open_b -o " + (dir_ / "x.png").string(), &err), 1);
+  EXPECT_NE(err.find("no handshape library"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  EXPECT_EQ(
+      run("render " + (dir_ / "missing.json").string() + " -o " + (dir_ / "x.png").string(), &err),
+      1);
+  EXPECT_NE(err.find("missing.json"), std::string::npos) << err;
+  // Bad usage is CLI11's error (its own non-zero exit code), not bad input.
+  const int usage = run("render " + shape("b") + " -o x.png --view top", &err);
+  EXPECT_NE(usage, 0);
+  EXPECT_NE(usage, 1);
+  EXPECT_NE(err.find("--view"), std::string::npos) << err;
+}
+
+TEST_F(RenderCli, ChartsAFolderWithAFilter) {
+  const fs::path png = dir_ / "chart.png";
+  ASSERT_EQ(run("chart -o " + png.string() + " --dir " + HANDSHAPE_SHAPES_DIR +
+                " --filter thumb --size 64 --columns 3"),
+            0);
+  const Result<Image> chart = decodePng(readTextFile(png.string()).value());
+  ASSERT_TRUE(chart.ok()) << chart.error();
+  EXPECT_GT(chart.value().width, 3 * 64);
+  EXPECT_LT(chart.value().width, 4 * 64);
+  std::string err;
+  EXPECT_EQ(
+      run("chart -o " + png.string() + " --dir " + HANDSHAPE_SHAPES_DIR + " --filter no-such-shape",
+          &err),
+      1);
+  EXPECT_NE(err.find("no handshape matches"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace handshape
