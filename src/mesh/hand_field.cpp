@@ -76,7 +76,7 @@ HandField::HandField(const HandModel& model, const HandPose& pose, double forear
   // as the model's joint width and bulge ~2 mm on the back (knuckles), a
   // fleshy pad and a nail on the distal phalanx.
   auto addDistal = [&](PartShape& s, int body, double length, double w) {
-    const double r_base = 0.45 * w, r_tip = 0.40 * w;
+    const double r_base = 0.48 * w, r_tip = 0.43 * w;
     Primitive shaft = capsule(body, 0, length - r_tip, r_base, r_tip, 0.85);
     s.primitives.push_back(shaft);
     s.primitives.push_back(
@@ -91,7 +91,7 @@ HandField::HandField(const HandModel& model, const HandPose& pose, double forear
   };
   auto condyle = [&](PartShape& s, int body, double z, double w) {
     s.primitives.push_back(
-        ellipsoid(body, Vec3(-0.05 * w, 0, z), Vec3(0.44 * w, 0.50 * w, 0.60 * w)));
+        ellipsoid(body, Vec3(-0.05 * w, 0, z), Vec3(0.46 * w, 0.53 * w, 0.60 * w)));
   };
 
   for (Finger f : kFingers) {
@@ -100,9 +100,9 @@ HandField::HandField(const HandModel& model, const HandPose& pose, double forear
     PartShape& s = parts_[static_cast<std::size_t>(kIndexPart) + index(f)];
     s.blend = 0.03 * HB;  // ~2.5 mm: soft joins between shaft, condyles and pad
     const double P = g.width_pip, D = g.width_dip;
-    s.primitives.push_back(capsule(prox, -0.05 * P, g.proximal_length, 0.54 * P, 0.47 * P, 0.88));
+    s.primitives.push_back(capsule(prox, -0.05 * P, g.proximal_length, 0.57 * P, 0.50 * P, 0.88));
     condyle(s, prox, g.proximal_length, P);
-    s.primitives.push_back(capsule(prox + 1, 0, g.middle_length, 0.46 * P, 0.45 * D, 0.88));
+    s.primitives.push_back(capsule(prox + 1, 0, g.middle_length, 0.49 * P, 0.48 * D, 0.88));
     condyle(s, prox + 1, g.middle_length, D);
     addDistal(s, prox + 2, g.distal_length, D);
     joints_[1 + index(f)] = {JointBlend{0, prox, 0.0, 0.45 * P},

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace handshape {
@@ -91,17 +92,14 @@ Vec3 Camera::project(const Vec3& world) const {
   return {0.5 * (x + 1) * width, 0.5 * (1 - y) * height, -c.z()};
 }
 
-Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height) {
-  const double HL = model.handLength();
+namespace {
+
+Camera cameraAt(const Vec3& target, double radius, Side side, const ViewSettings& s, int width,
+                int height) {
   const double mirror = side == Side::Left ? -1.0 : 1.0;
-  // The hand's middle: on the middle finger's line across (a thumb held out
-  // reaches as far from it as the fingertips do), a little below the
-  // knuckle line along the fingers.
-  const Vec3 target(0, 0, 0.45 * HL);
   const Angles a = viewAngles(s);
   const double az = toRadians(a.azimuth * mirror), el = toRadians(a.elevation);
   const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-  const double radius = s.frame_per_hl * HL;
   const double fov = toRadians(s.fov_deg);
   const double distance = radius / std::tan(0.5 * fov);
   Camera cam;
@@ -115,6 +113,33 @@ Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int 
   cam.projection =
       perspective(fov, static_cast<double>(width) / height, near, distance + 3 * radius);
   return cam;
+}
+
+}  // namespace
+
+Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height) {
+  const double HL = model.handLength();
+  // The hand's middle: on the middle finger's line across (a thumb held out
+  // reaches as far from it as the fingertips do), a little below the
+  // knuckle line along the fingers.
+  return cameraAt(Vec3(0, 0, 0.45 * HL), s.frame_per_hl * HL, side, s, width, height);
+}
+
+Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height,
+                  const HandPose& pose) {
+  if (!s.fit) return makeCamera(model, side, s, width, height);
+  // Bounding sphere of the landmarks: centre of their box, radius to the
+  // farthest, plus a margin for the flesh around the joints and the tips.
+  Vec3 lo = pose.landmarks[0], hi = pose.landmarks[0];
+  for (const Vec3& p : pose.landmarks) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 centre = 0.5 * (lo + hi);
+  double radius = 0;
+  for (const Vec3& p : pose.landmarks) radius = std::max(radius, (p - centre).norm());
+  return cameraAt(centre, radius + s.fit_margin_per_hl * model.handLength(), side, s, width,
+                  height);
 }
 
 }  // namespace handshape

@@ -54,7 +54,7 @@ Result<HandshapeRenderer::Output> HandshapeRenderer::render(const HandshapeContr
   Output out;
   poseFromControls(model_, controls, out.pose, &out.clamps, {.side = side});
   mesh.value()->skinner->skin(out.pose, vertices_);
-  out.camera = makeCamera(model_, side, view, width, height);
+  out.camera = makeCamera(model_, side, view, width, height, out.pose);
   Result<Image> image = renderer_->draw(vertices_, out.camera, style);
   if (!image) return Error{image.error()};
   out.image = std::move(image).value();

@@ -6,6 +6,7 @@
 
 #include "handshape/core/math.h"
 #include "handshape/core/result.h"
+#include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/model/digits.h"
 #include "handshape/model/hand_model.h"
 
@@ -43,6 +44,13 @@ struct ViewSettings {
   /// height, as a fraction of hand length. 0.72 keeps a thumb held straight
   /// out (L, Y) in the frame.
   double frame_per_hl = 0.72;
+  /// Frame each pose on its own landmarks (centre and size of their bounding
+  /// sphere, plus `fit_margin_per_hl`) instead of the fixed frame above, so
+  /// that a fist fills the image as an open hand does. Off by default: one
+  /// scale for every handshape compares better, and MediaPipe detects more
+  /// hands in the fixed frame (docs/mediapipe-check.md).
+  bool fit = false;
+  double fit_margin_per_hl = 0.10;
 };
 
 /// A pinhole camera: world (palm frame, mm) to image pixels.
@@ -59,8 +67,13 @@ struct Camera {
   Vec3 project(const Vec3& world) const;
 };
 
-/// The camera for a view of a hand of `model`'s size and `side`.
+/// The camera for a view of a hand of `model`'s size and `side`, in the
+/// fixed frame (settings.fit is ignored: there is no pose to fit).
 Camera makeCamera(const HandModel& model, Side side, const ViewSettings& settings, int width,
                   int height);
+/// The camera for a view of `pose`: fitted to its landmarks when settings.fit
+/// is set, else the fixed frame.
+Camera makeCamera(const HandModel& model, Side side, const ViewSettings& settings, int width,
+                  int height, const HandPose& pose);
 
 }  // namespace handshape

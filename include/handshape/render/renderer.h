@@ -20,7 +20,7 @@ namespace handshape {
 
 /// How the hand looks. Colours are sRGB, 0..1.
 struct RenderStyle {
-  Eigen::Vector3f skin{0.87f, 0.66f, 0.55f};
+  Eigen::Vector3f skin{0.80f, 0.58f, 0.47f};
   Eigen::Vector3f nail{0.88f, 0.66f, 0.62f};
   Eigen::Vector3f background_top{0.93f, 0.94f, 0.96f};
   Eigen::Vector3f background_bottom{0.80f, 0.82f, 0.86f};

@@ -1,0 +1,287 @@
+// Does the rendered hand look like a hand? Renders every handshape in a folder
+// in the signer's view with `handshape render`, runs MediaPipe Hands (npm
+// @mediapipe/hands, offline) on each image in Debian's headless Chromium, and
+// compares MediaPipe's 21 landmarks with the model's own landmarks projected
+// by the same camera (docs/mediapipe-check.md).
+//
+//   node tests/mediapipe/check_mediapipe.mjs --cli build/release/apps/handshape/handshape \
+//        --shapes tests/data/shapes --out build/release/mediapipe [--report docs/mediapipe-check.md]
+//
+// Error of a landmark: image distance between MediaPipe's and the model's
+// point, divided by the model's wrist-to-middle-MCP distance in the image.
+// Goals (exit 1 when missed): every open handshape detected, at least 90% of
+// all handshapes detected, and a median error <= 0.15 for each detected one.
+// "Open" = all four fingers extended: bend and hook <= 20 degrees.
+//
+// Network: files are served on 127.0.0.1 only and every other request is
+// aborted; Chromium runs with background networking off.
+
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import http from 'node:http';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..', '..');
+
+function parseArgs(argv) {
+  const a = { size: 512, chromium: '/usr/bin/chromium', report: '' };
+  for (let i = 2; i < argv.length; i += 2) {
+    const k = argv[i].replace(/^--/, ''), v = argv[i + 1];
+    if (v === undefined) throw new Error(`missing value for ${argv[i]}`);
+    a[k] = k === 'size' ? Number(v) : v;
+  }
+  for (const k of ['cli', 'shapes', 'out'])
+    if (!a[k]) throw new Error(`--${k} is required`);
+  return a;
+}
+
+const kMediaPipe = path.join(root, 'node_modules', '@mediapipe', 'hands');
+const kFinger = ['index', 'middle', 'ring', 'pinky'];
+const kGoalDetectedShare = 0.9;
+const kGoalMedianError = 0.15;
+
+function isOpen(shape) {
+  return kFinger.every((f) => (shape[f]?.bend ?? 0) <= 20 && (shape[f]?.hook ?? 0) <= 20);
+}
+
+function median(v) {
+  const s = [...v].sort((x, y) => x - y);
+  const n = s.length;
+  return n % 2 ? s[(n - 1) / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+}
+
+// The page: loads hands.js and exposes detect(url) -> landmarks | null.
+// Each image must be judged on its own, as a still photograph, not tracked
+// from the previous image's hand: an empty frame sent before each image makes
+// MediaPipe lose any hand it tracks, so it runs its palm detector on the next
+// one. (reset() would do the same but rebuilds the whole graph, ~20 s per
+// image on SwiftShader.)
+const kPage = `<!doctype html><meta charset="utf-8"><title>mediapipe check</title>
+<script src="/mp/hands.js"></script>
+<script>
+let hands, pending = null;
+async function setup() {
+  hands = new Hands({ locateFile: (f) => '/mp/' + f });
+  hands.setOptions({ maxNumHands: 1, modelComplexity: 1, minDetectionConfidence: 0.5,
+                     minTrackingConfidence: 0.5, selfieMode: false });
+  hands.onResults((r) => { if (pending) { pending(r); pending = null; } });
+  await hands.initialize();
+}
+let empty = null;
+function blank() {
+  if (!empty) {
+    empty = document.createElement('canvas');
+    empty.width = empty.height = 256;
+    const g = empty.getContext('2d');
+    g.fillStyle = '#d8dce2';
+    g.fillRect(0, 0, 256, 256);
+  }
+  return empty;
+}
+async function sendAndWait(image) {
+  const done = new Promise((resolve) => { pending = resolve; });
+  await hands.send({ image });
+  return done;
+}
+async function detect(url) {
+  const img = new Image();
+  img.src = url;
+  await img.decode();
+  await sendAndWait(blank());
+  const results = new Promise((resolve) => { pending = resolve; });
+  await hands.send({ image: img });
+  const r = await results;
+  if (!r.multiHandLandmarks || r.multiHandLandmarks.length === 0) return null;
+  return { landmarks: r.multiHandLandmarks[0].map((p) => [p.x, p.y]),
+           handedness: r.multiHandedness[0].label, score: r.multiHandedness[0].score };
+}
+// The image with the model's landmarks (green) and MediaPipe's (red), as a
+// PNG data URL, for a person to see what disagrees.
+const kBones = [[0,1],[1,2],[2,3],[3,4],[0,5],[5,6],[6,7],[7,8],[5,9],[9,10],[10,11],[11,12],
+                [9,13],[13,14],[14,15],[15,16],[13,17],[0,17],[17,18],[18,19],[19,20]];
+async function overlay(url, model, mp) {
+  const img = new Image();
+  img.src = url;
+  await img.decode();
+  const c = document.createElement('canvas');
+  c.width = img.width; c.height = img.height;
+  const g = c.getContext('2d');
+  g.drawImage(img, 0, 0);
+  const draw = (pts, colour) => {
+    g.strokeStyle = colour; g.fillStyle = colour; g.lineWidth = 2;
+    for (const [a, b] of kBones) { g.beginPath(); g.moveTo(...pts[a]); g.lineTo(...pts[b]); g.stroke(); }
+    for (const p of pts) { g.beginPath(); g.arc(p[0], p[1], 3, 0, 2 * Math.PI); g.fill(); }
+  };
+  draw(model, '#1a9e3a');
+  if (mp) draw(mp.map(([x, y]) => [x * img.width, y * img.height]), '#d62828');
+  return c.toDataURL('image/png');
+}
+</script>`;
+
+const kTypes = { '.js': 'text/javascript', '.wasm': 'application/wasm', '.png': 'image/png',
+                 '.data': 'application/octet-stream', '.tflite': 'application/octet-stream',
+                 '.binarypb': 'application/octet-stream', '.html': 'text/html' };
+
+function serve(imagesDir) {
+  const server = http.createServer((req, res) => {
+    const url = decodeURIComponent(new URL(req.url, 'http://127.0.0.1').pathname);
+    let file = null;
+    if (url === '/' || url === '/index.html') {
+      res.writeHead(200, { 'content-type': 'text/html' });
+      res.end(kPage);
+      return;
+    }
+    if (url.startsWith('/mp/')) file = path.join(kMediaPipe, path.basename(url));
+    if (url.startsWith('/img/')) file = path.join(imagesDir, path.basename(url));
+    if (!file || !fs.existsSync(file)) {
+      res.writeHead(404);
+      res.end();
+      return;
+    }
+    res.writeHead(200, { 'content-type': kTypes[path.extname(file)] ?? 'application/octet-stream' });
+    fs.createReadStream(file).pipe(res);
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+function formatReport(rows, summary, meta) {
+  const lines = [];
+  lines.push('| handshape | open | detected | MediaPipe says | median error | max error | worst landmark |');
+  lines.push('|---|---|---|---|---|---|---|');
+  for (const r of rows) {
+    const e = r.detected ? r.median.toFixed(3) : '-';
+    const m = r.detected ? r.max.toFixed(3) : '-';
+    const w = r.detected ? r.worst : '-';
+    const h = r.detected ? `${r.handedness} (${r.score.toFixed(2)})` : '-';
+    lines.push(`| ${r.id} | ${r.open ? 'yes' : ''} | ${r.detected ? 'yes' : '**no**'} | ${h} | ${e} | ${m} | ${w} |`);
+  }
+  lines.push('');
+  lines.push(`Detected ${summary.detected} of ${summary.total} (${(100 * summary.detectedShare).toFixed(0)}%; goal >= ${100 * kGoalDetectedShare}%), ` +
+             `open handshapes ${summary.openDetected} of ${summary.open} (goal: all). ` +
+             `Median of the per-handshape median errors ${summary.medianOfMedians.toFixed(3)}; ` +
+             `largest per-handshape median ${summary.worstMedian.toFixed(3)} (goal <= ${kGoalMedianError} each).`);
+  lines.push('');
+  lines.push(`Images ${meta.size}x${meta.size}, signer's view; MediaPipe Hands ${meta.mediapipe} (modelComplexity 1) ` +
+             `in ${meta.browser}; ${meta.seconds.toFixed(1)} s in all.`);
+  return lines.join('\n');
+}
+
+async function main() {
+  const args = parseArgs(process.argv);
+  fs.mkdirSync(args.out, { recursive: true });
+  const files = fs.readdirSync(args.shapes).filter((f) => f.endsWith('.json')).sort();
+  if (files.length === 0) throw new Error(`no handshape files in ${args.shapes}`);
+  const started = Date.now();
+
+  // 1. Render each handshape and its projected landmarks.
+  const shapes = [];
+  for (const f of files) {
+    const id = path.basename(f, '.json');
+    const png = path.join(args.out, `${id}.png`), json = path.join(args.out, `${id}.json`);
+    execFileSync(args.cli, ['render', path.join(args.shapes, f), '-o', png, '--view', 'signer',
+                            '--size', String(args.size), '--landmarks', json], { stdio: ['ignore', 'ignore', 'inherit'] });
+    const shape = JSON.parse(fs.readFileSync(path.join(args.shapes, f), 'utf8'));
+    const model = JSON.parse(fs.readFileSync(json, 'utf8'));
+    shapes.push({ id, open: isOpen(shape), model });
+  }
+
+  // 2. MediaPipe in headless Chromium, loopback only.
+  const { chromium } = await import('playwright-core');
+  const server = await serve(args.out);
+  const port = server.address().port;
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-chromium-'));
+  let context;
+  const rows = [];
+  let browserVersion = '?';
+  try {
+    context = await chromium.launchPersistentContext(profile, {
+      executablePath: args.chromium,
+      headless: true,
+      args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+             '--disable-component-update', '--disable-sync', '--use-angle=swiftshader',
+             '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
+    });
+    browserVersion = `Chromium ${context.browser()?.version() ?? ''}`.trim();
+    const page = context.pages()[0] ?? (await context.newPage());
+    await page.route('**/*', (route) => {
+      const u = new URL(route.request().url());
+      return u.hostname === '127.0.0.1' ? route.continue() : route.abort();
+    });
+    page.on('pageerror', (e) => console.error('page error:', e.message));
+    await page.goto(`http://127.0.0.1:${port}/`);
+    const t0 = Date.now();
+    await page.evaluate(() => setup());
+    if (process.env.HANDSHAPE_MP_VERBOSE) console.error(`setup: ${Date.now() - t0} ms`);
+    for (const s of shapes) {
+      const t0 = Date.now();
+      const r = await page.evaluate((u) => detect(u), `/img/${s.id}.png`);
+      if (process.env.HANDSHAPE_MP_VERBOSE) console.error(`${s.id}: ${Date.now() - t0} ms`);
+      const picture = await page.evaluate(([u, m, p]) => overlay(u, m, p),
+                                          [`/img/${s.id}.png`, s.model.pixels, r ? r.landmarks : null]);
+      fs.writeFileSync(path.join(args.out, `${s.id}.overlay.png`),
+                       Buffer.from(picture.replace(/^data:image\/png;base64,/, ''), 'base64'));
+      const row = { id: s.id, open: s.open, detected: r !== null };
+      if (r) {
+        const W = s.model.image.width, H = s.model.image.height;
+        const px = s.model.pixels;
+        const scale = Math.hypot(px[9][0] - px[0][0], px[9][1] - px[0][1]);
+        const errors = r.landmarks.map(([x, y], i) => Math.hypot(x * W - px[i][0], y * H - px[i][1]) / scale);
+        row.median = median(errors);
+        row.max = Math.max(...errors);
+        row.worst = s.model.landmark_names[errors.indexOf(row.max)];
+        row.handedness = r.handedness;
+        row.score = r.score;
+      }
+      rows.push(row);
+    }
+  } finally {
+    if (context) await context.close();
+    server.close();
+    fs.rmSync(profile, { recursive: true, force: true });
+  }
+
+  const detected = rows.filter((r) => r.detected);
+  const open = rows.filter((r) => r.open);
+  const summary = {
+    total: rows.length,
+    detected: detected.length,
+    detectedShare: detected.length / rows.length,
+    open: open.length,
+    openDetected: open.filter((r) => r.detected).length,
+    medianOfMedians: detected.length ? median(detected.map((r) => r.median)) : NaN,
+    worstMedian: detected.length ? Math.max(...detected.map((r) => r.median)) : NaN,
+  };
+  const mpVersion = JSON.parse(fs.readFileSync(path.join(kMediaPipe, 'package.json'), 'utf8')).version;
+  const report = formatReport(rows, summary,
+                              { size: args.size, mediapipe: mpVersion, browser: browserVersion,
+                                seconds: (Date.now() - started) / 1000 });
+  console.log(report);
+  if (args.report) {
+    const doc = fs.readFileSync(args.report, 'utf8');
+    const begin = '<!-- report begin -->', end = '<!-- report end -->';
+    const a = doc.indexOf(begin), b = doc.indexOf(end);
+    if (a < 0 || b < a) throw new Error(`${args.report} has no ${begin} ... ${end} block`);
+    const tmp = `${args.report}.tmp`;
+    fs.writeFileSync(tmp, doc.slice(0, a + begin.length) + '\n' + report + '\n' + doc.slice(b));
+    fs.renameSync(tmp, args.report);
+  }
+
+  const failures = [];
+  if (summary.openDetected < summary.open) failures.push('an open handshape was not detected');
+  if (summary.detectedShare < kGoalDetectedShare) failures.push(`fewer than ${100 * kGoalDetectedShare}% detected`);
+  for (const r of detected)
+    if (r.median > kGoalMedianError) failures.push(`${r.id}: median error ${r.median.toFixed(3)} > ${kGoalMedianError}`);
+  if (failures.length) {
+    console.log('\nFAILED: ' + failures.join('; '));
+    process.exit(1);
+  }
+  console.log('\nAll MediaPipe goals met.');
+}
+
+main().catch((e) => {
+  console.error(e.stack ?? String(e));
+  process.exit(1);
+});
