@@ -16,6 +16,7 @@ debian_packages=(
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri   # EGL surfaceless + OpenGL (llvmpipe)
   libpng-dev                                    # PNG images
   libfreetype-dev fonts-dejavu-core             # chart labels
+  nodejs chromium                               # MediaPipe check (tests/mediapipe)
 )
 
 missing=()
@@ -27,6 +28,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# Node packages for the checks against real clients (package.json: MediaPipe
+# Hands, playwright-core). The MediaPipe check drives Debian's chromium.
+if [ ! -d node_modules ] || [ package-lock.json -nt node_modules ]; then
+  npm ci --no-audit --no-fund >/dev/null
 fi
 
 cmake --preset "$preset" >/dev/null
