@@ -109,7 +109,13 @@ void packWeights(const std::array<double, kBodyCount>& w, std::array<std::uint8_
     sum += v;
   }
   HANDSHAPE_ASSERT(n > 0, "a vertex has at least one weight >= 1%");
-  std::sort(kept.begin(), kept.begin() + n);
+  // Insertion sort by body (n <= 4; std::sort here trips GCC 12's
+  // -Warray-bounds false positive under the sanitizers).
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && kept[static_cast<std::size_t>(j)].first <
+                                 kept[static_cast<std::size_t>(j - 1)].first;
+         --j)
+      std::swap(kept[static_cast<std::size_t>(j)], kept[static_cast<std::size_t>(j - 1)]);
   joints = {0, 0, 0, 0};
   weights = {0, 0, 0, 0};
   float total = 0;

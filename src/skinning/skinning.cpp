@@ -276,7 +276,13 @@ Skinner::Skinner(const SkinnedMesh& mesh, const HandPose& bind)
         inf[static_cast<std::size_t>(n++)] = {mesh.joints[i][k], mesh.weights[i][k]};
     }
     HANDSHAPE_ASSERT(n > 0, "every vertex needs a positive weight");
-    std::sort(inf.begin(), inf.begin() + n);
+    // Insertion sort by body (n <= 4; std::sort here trips GCC 12's
+    // -Warray-bounds false positive under the sanitizers).
+    for (int a = 1; a < n; ++a)
+      for (int b = a; b > 0 && inf[static_cast<std::size_t>(b)].first <
+                                   inf[static_cast<std::size_t>(b - 1)].first;
+           --b)
+        std::swap(inf[static_cast<std::size_t>(b)], inf[static_cast<std::size_t>(b - 1)]);
     std::array<std::uint8_t, 4> bodies{};
     for (int k = 0; k < n; ++k) {
       bodies[static_cast<std::size_t>(k)] = inf[static_cast<std::size_t>(k)].first;
