@@ -190,7 +190,10 @@ struct Renderer::Impl {
       eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display, context);
     }
-    eglTerminate(display);
+    // The display is left initialised: it is a process-wide singleton (the
+    // same handle for every Renderer), and eglTerminate unloads Mesa's
+    // driver, whose few internal allocations then look like leaks of an
+    // unknown module to LeakSanitizer. Our context is destroyed above.
     eglReleaseThread();
   }
 
