@@ -13,7 +13,12 @@ debian_packages=(
   libtinygltf-dev libstb-dev        # glTF export (tinygltf, Debian build with the implementation)
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
-  libgl-dev libopengl-dev            # find_package(mujoco) requires OpenGL (FindOpenGL)
+  libgl-dev                         # find_package(mujoco) requires OpenGL (FindOpenGL)
+  # Hand mesh, offscreen rendering and charts (docs/rendering.md)
+  libmeshoptimizer-dev                          # vertex-cache ordering of the hand mesh
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri   # EGL surfaceless + OpenGL (llvmpipe)
+  libpng-dev                                    # PNG images
+  libfreetype-dev fonts-dejavu-core             # chart labels
 )
 
 missing=()

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Installs the real clients that check the exported files (tests/clients/):
 # the Node packages pinned in package-lock.json (Khronos glTF-Validator,
-# three.js) with `npm ci`, and Debian's Blender with numpy (its glTF importer
-# needs numpy; --no-install-recommends leaves it out). Idempotent.
+# three.js, MediaPipe Hands, playwright-core) with `npm ci`, Debian's Chromium
+# (driven by playwright-core for the MediaPipe check, tests/mediapipe/) and
+# Debian's Blender with numpy (its glTF importer needs numpy;
+# --no-install-recommends leaves it out). Idempotent.
 #   scripts/setup_clients.sh            (HANDSHAPE_SKIP_BLENDER=1 skips Blender)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-debian_packages=(python3-numpy blender)
+debian_packages=(python3-numpy blender chromium)
 command -v node >/dev/null 2>&1 || debian_packages+=(nodejs npm)
 [ "${HANDSHAPE_SKIP_BLENDER:-0}" = 1 ] && debian_packages=("${debian_packages[@]/blender/}")
 

@@ -21,3 +21,12 @@ target_compile_definitions(export_cli_test PRIVATE
   HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>"
   HANDSHAPE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
 add_dependencies(export_cli_test handshape_cli)
+# CLI tests
+if(TARGET handshape_cli)
+  # `handshape render` and `handshape chart`, run as a user would.
+  handshape_add_test(render_cli_test render_cli_test.cpp LIBS handshape::render)
+  target_compile_definitions(render_cli_test PRIVATE
+    HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>"
+    HANDSHAPE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
+  add_dependencies(render_cli_test handshape_cli)
+endif()

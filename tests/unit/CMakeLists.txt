@@ -12,3 +12,6 @@ target_include_directories(sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 add_subdirectory(library)
 add_subdirectory(formats)  # landmarks, sequences, BVH, glTF (tests/unit/formats/CMakeLists.txt)
+add_subdirectory(mesh)
+add_subdirectory(skinning)
+add_subdirectory(render)
