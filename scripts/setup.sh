@@ -10,6 +10,7 @@ debian_packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libceres-dev                      # the landmark fitter's solver (src/fitting)
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
 )
 

@@ -8,6 +8,8 @@ add_library(handshape
   kinematics/landmarks_batch.cpp
   formats/handshape_json.cpp
   formats/pose_json.cpp
+  fitting/fitter.cpp
+  fitting/nearest_handshape.cpp
 )
 add_library(handshape::handshape ALIAS handshape)
 target_include_directories(handshape PUBLIC
@@ -15,4 +17,6 @@ target_include_directories(handshape PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(handshape PUBLIC cxx_std_20)
 target_link_libraries(handshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Ceres (Debian libceres-dev) is the fitter's solver; no public header includes it.
+target_link_libraries(handshape PRIVATE Ceres::ceres)
 handshape_set_warnings(handshape)

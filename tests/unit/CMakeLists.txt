@@ -1,1 +1,2 @@
 # Unit tests, mirrored by module (src/<module> -> tests/unit/<module>).
+add_subdirectory(fitting)

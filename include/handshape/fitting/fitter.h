@@ -1,0 +1,206 @@
+#pragma once
+// Fitting the 16 controls, the hand's rigid pose and its size to observed
+// landmarks (docs/fitting.md). The solver is Ceres (Levenberg-Marquardt with
+// bounds); the Jacobians come from automatic differentiation through the
+// templated kinematics (fitting/templated_kinematics.h).
+//
+//   Fitter fitter(HandModel::standard(), options);
+//   HandFit first = fitter.fit(frame0);              // cold start
+//   HandFit next = fitter.fit(frame1, &first);       // warm start
+//
+// A fit never fails silently: every HandFit carries a FitReport saying why the
+// solver stopped, how far it got and how well each landmark is explained.
+
+#include "handshape/controls/controls.h"
+#include "handshape/core/math.h"
+#include "handshape/model/digits.h"
+#include "handshape/model/hand_model.h"
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace handshape {
+
+namespace detail {
+inline std::array<Vec3, kLandmarkCount> zeroPositions() {
+  std::array<Vec3, kLandmarkCount> p;
+  p.fill(Vec3::Zero());
+  return p;
+}
+}  // namespace detail
+
+/// One frame of observed landmarks, in MediaPipe order (model/digits.h), in
+/// millimetres, in any right-handed world frame (camera, MediaPipe world
+/// coordinates, ...). A weight scales the landmark's squared residual: 1 for
+/// a normal observation, 0 for a missing one (its position is then ignored),
+/// a detector's confidence in between.
+struct ObservedLandmarks {
+  std::array<Vec3, kLandmarkCount> positions_mm = detail::zeroPositions();
+  std::array<double, kLandmarkCount> weights{};  ///< default: all missing
+
+  /// All 21 landmarks present with weight 1.
+  static ObservedLandmarks allPresent(const std::array<Vec3, kLandmarkCount>& positions_mm);
+  /// Number of landmarks with a positive weight.
+  int presentCount() const;
+};
+
+/// What the fit compares (docs/fitting.md, "Landmark conventions").
+enum class FitResidual {
+  /// Every landmark's position. Right when the landmarks are joint centres
+  /// (the model's own landmarks, OpenPose-style anatomical keypoints).
+  Positions,
+  /// The palm landmarks (wrist, thumb CMC, finger MCPs) by position, every
+  /// other landmark by the direction of the bone that ends at it, taken at
+  /// the model's bone length. Right for MediaPipe, whose landmarks are not
+  /// joint centres: its knuckles sit wider apart than the model's MCP centres
+  /// and its phalanges have other proportions, which would otherwise show up
+  /// as false spread and bend.
+  BoneDirections,
+};
+
+/// Settings of a fit. Plain data with documented defaults; check with isValid.
+struct FitOptions {
+  /// Which hand the landmarks show. A left hand is fitted as the mirror image
+  /// of the right (model-spec §8).
+  Side side = Side::Right;
+  FitResidual residual = FitResidual::Positions;
+
+  /// Huber loss scale, mm: a landmark whose residual is below this counts
+  /// quadratically, beyond it linearly, so a few wild landmarks cannot drag
+  /// the hand. 15 mm keeps Gaussian noise of σ = 5 mm per axis (residual
+  /// norms mostly below 3σ) in the quadratic zone. 0 disables the robust loss.
+  double huber_scale_mm = 15.0;
+
+  /// Bounds on the fitted hand length, mm (wrist crease to middle fingertip,
+  /// the model's HL scaled). Default: ANSUR II 2012 (handshape-reference §3.1),
+  /// about the female P1 (181.1 - 2.33 × 10.1 = 157.6) and the male P99
+  /// (193.3 + 2.33 × 9.9 = 216.4), widened to [150, 225] for the children and
+  /// large hands outside a military survey.
+  double min_hand_length_mm = 150.0;
+  double max_hand_length_mm = 225.0;
+
+  /// Solver limits. A frame of 21 landmarks converges in 5-20 iterations
+  /// from a cold start and in 2-8 warm-started.
+  int max_iterations = 100;
+  /// Relative decrease of the cost below which the solver stops (Ceres
+  /// function_tolerance).
+  double function_tolerance = 1e-7;
+  /// Relative step size below which the solver stops (Ceres parameter_tolerance).
+  double parameter_tolerance = 1e-8;
+
+  /// A frame needs at least this many present landmarks, of which at least 3
+  /// palm landmarks (wrist, thumb CMC, MCPs) to fix the hand's pose and size
+  /// from a cold start. Below that the fit is not attempted.
+  int min_landmarks = 6;
+
+  /// Sequences: when a warm-started frame ends with an RMS residual above
+  /// this (mm), it is refitted from a cold start and the better fit kept (a
+  /// fast movement can leave the previous frame's pose in another basin).
+  /// 0 disables the check.
+  double cold_restart_rms_mm = 12.0;
+
+  /// True if every setting is usable; otherwise false with the reason in *why
+  /// (if not null).
+  [[nodiscard]] bool isValid(std::string* why) const;
+};
+
+/// Why a fit stopped. Whether the HandFit's pose was updated is part of each
+/// value's contract.
+enum class FitTermination {
+  /// A convergence tolerance was met. The pose is the fitted one.
+  Converged,
+  /// The iteration limit was reached first. The pose is the best found; it is
+  /// usually close, check the residuals.
+  NoConvergence,
+  /// Too few present landmarks (FitOptions::min_landmarks). The pose was not
+  /// fitted: it is the warm start if one was given, else the neutral hand.
+  InsufficientLandmarks,
+  /// The solver failed (non-finite cost, numerical trouble). The pose was
+  /// not updated, as for InsufficientLandmarks.
+  Failure,
+};
+std::string_view name(FitTermination t);
+
+/// What happened during one fit.
+struct FitReport {
+  FitTermination termination = FitTermination::Failure;
+  std::string message;          ///< the solver's own words, or why no fit was tried
+  int iterations = 0;           ///< solver iterations (successful and not)
+  bool warm_started = false;    ///< started from a previous fit
+  bool cold_restarted = false;  ///< a warm start was rejected and the frame refitted cold
+  /// Cost = ½ Σ weight × huber(residual²), mm², before and after. With the
+  /// Huber loss this is not a sum of squares: compare it between fits of the
+  /// same options only.
+  double initial_cost = 0;
+  double final_cost = 0;
+  /// Per landmark: distance between the fitted and the observed position, mm,
+  /// or nullopt for a missing landmark (weight 0). Always positions, whatever
+  /// FitOptions::residual compared.
+  std::array<std::optional<double>, kLandmarkCount> residual_mm{};
+
+  /// True if the pose is a fitted one (Converged or NoConvergence).
+  bool usable() const;
+  /// Median, 95th percentile and root mean square of the present landmarks'
+  /// residuals, mm (0 if none).
+  double medianResidualMm() const;
+  double percentileResidualMm(double p) const;
+  double rmsResidualMm() const;
+  /// One line: "converged in 7 iterations, cost 812 -> 41.2, residual median 3.1 mm, max 8.0 mm".
+  std::string briefReport() const;
+};
+
+/// The result of a fit: controls, where the hand is and how big it is.
+struct HandFit {
+  HandshapeControls controls;
+  /// World from palm: world landmarks = root.apply(scale × model landmarks),
+  /// for the model's landmarks of FitOptions::side (PoseOptions{side, root}
+  /// with the model scaled by `scale` reproduces them).
+  Transform root;
+  /// Fitted hand length / the model's hand length.
+  double scale = 1.0;
+  FitReport report;
+
+  /// The fitted hand length, mm.
+  double handLengthMm(const HandModel& model) const { return scale * model.handLength(); }
+  /// The fitted landmarks in the world frame, mm.
+  std::array<Vec3, kLandmarkCount> landmarks(const HandModel& model, Side side) const;
+};
+
+/// Fits landmarks with one model and one set of options. The model is
+/// copied; the Fitter is immutable and fit() may run on several threads.
+class Fitter {
+ public:
+  /// Asserts options.isValid() (check user-given options first).
+  explicit Fitter(const HandModel& model, const FitOptions& options = {});
+
+  /// Fits one frame. With a usable `warm_start` (a previous frame's fit) the
+  /// solver starts from it, and falls back to a cold start when the warm fit
+  /// explains the landmarks badly (FitOptions::cold_restart_rms_mm). Without
+  /// one it starts from a closed-form guess: a similarity alignment of the
+  /// palm landmarks, then each chain's angles read off its landmarks.
+  HandFit fit(const ObservedLandmarks& observed, const HandFit* warm_start = nullptr) const;
+
+  const HandModel& model() const { return model_; }
+  const FitOptions& options() const { return options_; }
+
+ private:
+  HandFit solve(const ObservedLandmarks& observed, const HandFit& start, bool warm) const;
+  HandFit coldStart(const ObservedLandmarks& observed) const;
+
+  HandModel model_;
+  FitOptions options_;
+};
+
+/// Called after each frame of a sequence with (frames done, frame count).
+using FitProgress = std::function<void(std::size_t, std::size_t)>;
+
+/// Fits a sequence frame by frame, each warm-started from the last usable fit
+/// (cold for the first frame and after a frame that could not be fitted).
+std::vector<HandFit> fitSequence(const Fitter& fitter, std::span<const ObservedLandmarks> frames,
+                                 const FitProgress& progress = {});
+
+}  // namespace handshape

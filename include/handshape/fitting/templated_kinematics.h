@@ -1,0 +1,152 @@
+#pragma once
+// Controls → landmarks, templated on the scalar so that Ceres can
+// differentiate it automatically (T = double or ceres::Jet).
+//
+// This is the same maths as src/controls/controls.cpp (the correlations of
+// §3.1-§4) followed by src/kinematics/forward_kinematics.cpp (the chains of
+// §3), restated per chain so that a residual only pays for the chain it
+// needs. tests/unit/fitting/templated_kinematics_test.cpp checks that, with
+// T = double, every landmark matches forwardKinematics() to 1e-9 mm for random
+// controls; change both files together.
+//
+// Controls are clamped to their ranges exactly as jointAngles() clamps them,
+// but silently: the fitter keeps them inside the ranges with bounds, so the
+// clamps only guard the evaluation. The clamps and max() make the maps
+// piecewise smooth; at a kink the derivative of the branch taken is used.
+
+#include "handshape/controls/controls.h"
+#include "handshape/core/math.h"
+#include "handshape/model/hand_model.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cmath>
+
+namespace handshape::fitting {
+
+template <class T>
+using Vec3T = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using Mat3T = Eigen::Matrix<T, 3, 3>;
+
+/// The four landmarks of one chain, palm frame, mm. Fingers: MCP, PIP, DIP,
+/// tip. Thumb: CMC, MCP, IP, tip (MediaPipe order within the chain).
+template <class T>
+using ChainLandmarks = std::array<Vec3T<T>, 4>;
+
+namespace detail {
+
+template <class T>
+T clampT(const T& v, double lo, double hi) {
+  if (v < T(lo)) return T(lo);
+  if (v > T(hi)) return T(hi);
+  return v;
+}
+
+template <class T>
+T maxT(const T& a, const T& b) {
+  return a < b ? b : a;
+}
+
+// R_x(a) · R_z(b) · R_y(c) in closed form (forward_kinematics.cpp: rotationXZY).
+template <class T>
+Mat3T<T> rotationXZY(const T& a, const T& b, const T& c) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
+  Mat3T<T> r;
+  r << cb * cc, -sb, cb * sc,                                   //
+      ca * sb * cc + sa * sc, ca * cb, ca * sb * sc - sa * cc,  //
+      sa * sb * cc - ca * sc, sa * cb, sa * sb * sc + ca * cc;
+  return r;
+}
+
+// R_z(a) · R_x(b) · R_z(c) in closed form (forward_kinematics.cpp: rotationZXZ).
+template <class T>
+Mat3T<T> rotationZXZ(const T& a, const T& b, const T& c) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
+  Mat3T<T> r;
+  r << ca * cc - sa * cb * sc, -ca * sc - sa * cb * cc, sa * sb,  //
+      sa * cc + ca * cb * sc, -sa * sc + ca * cb * cc, -ca * sb,  //
+      sb * sc, sb * cc, cb;
+  return r;
+}
+
+// R · R_y(angle), touching only the two columns that change.
+template <class T>
+void postRotateY(Mat3T<T>& r, const T& angle) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle), s = sin(angle);
+  const Vec3T<T> x = r.col(0), z = r.col(2);
+  r.col(0) = c * x - s * z;
+  r.col(2) = s * x + c * z;
+}
+
+}  // namespace detail
+
+/// One finger's landmarks (MCP, PIP, DIP, tip) in the palm frame of a right
+/// hand, mm. `controls_deg` = {spread, bend, hook}, degrees.
+template <class T>
+void fingerChainLandmarks(const FingerGeometry& g, const JointLimits& limits, const T* controls_deg,
+                          ChainLandmarks<T>& out) {
+  const T spread =
+      detail::clampT(controls_deg[0], limits.finger_mcp_spread.min, limits.finger_mcp_spread.max);
+  const T bend = detail::clampT(controls_deg[1], limits.finger_mcp_bend.min,
+                                limits.finger_mcp_bend.max + limits.finger_pip.max);
+  const T hook = detail::clampT(controls_deg[2], 0.0, limits.finger_pip.max);
+  // controls.cpp, fingerJoints(): spread-tied twist, bend = MCP then PIP,
+  // hook = PIP with DIP = 2/3 PIP, PIP = max of the two.
+  const double per_degree = spread >= T(0.0)
+                                ? limits.finger_spread_twist_max / limits.finger_mcp_spread.max
+                                : limits.finger_spread_twist_max / -limits.finger_mcp_spread.min;
+  const T twist = spread * per_degree;
+  const T mcp_bend = detail::clampT(bend, limits.finger_mcp_bend.min, limits.finger_mcp_bend.max);
+  const T pip_from_bend =
+      detail::clampT(T(bend - limits.finger_mcp_bend.max), 0.0, limits.finger_pip.max);
+  const T pip = detail::maxT(pip_from_bend, hook);
+  const T dip = detail::clampT(T(hook * (2.0 / 3.0)), limits.finger_dip.min, limits.finger_dip.max);
+
+  Mat3T<T> r =
+      detail::rotationXZY(T(g.radiation) + spread * kDegToRad,
+                          T(g.convergence_twist) + twist * kDegToRad, mcp_bend * kDegToRad);
+  out[0] = g.mcp_position.cast<T>();
+  out[1] = out[0] + T(g.proximal_length) * r.col(2);
+  detail::postRotateY(r, T(pip * kDegToRad));
+  out[2] = out[1] + T(g.middle_length) * r.col(2);
+  detail::postRotateY(r, T(dip * kDegToRad));
+  out[3] = out[2] + T(g.distal_length) * r.col(2);
+}
+
+/// The thumb's landmarks (CMC, MCP, IP, tip) in the palm frame of a right
+/// hand, mm. `controls_deg` = {spread, bend, mcp, ip}, degrees.
+template <class T>
+void thumbChainLandmarks(const ThumbGeometry& g, const JointLimits& limits, const T* controls_deg,
+                         ChainLandmarks<T>& out) {
+  const RangeDeg& phi = limits.thumb_cmc_spread;
+  const T spread = detail::clampT(controls_deg[0], phi.min, phi.max);
+  const T bend =
+      detail::clampT(controls_deg[1], limits.thumb_cmc_bend.min, limits.thumb_cmc_bend.max);
+  const T mcp = detail::clampT(controls_deg[2], limits.thumb_mcp.min, limits.thumb_mcp.max);
+  const T ip = detail::clampT(controls_deg[3], limits.thumb_ip.min, limits.thumb_ip.max);
+  // controls.cpp, thumbJoints(): the opposition twist (§3.2).
+  const double onset = phi.min + 0.6 * phi.span();
+  const T spread_factor = detail::clampT(T((spread - onset) / (phi.max - onset)), 0.0, 1.0);
+  const T bend_factor = detail::clampT(T(bend / 20.0), 0.0, 1.0);
+  const T twist =
+      limits.thumb_cmc_twist.min + limits.thumb_cmc_twist.span() * spread_factor * bend_factor;
+
+  Mat3T<T> r = detail::rotationZXZ(T(-bend * kDegToRad), T(-spread * kDegToRad),
+                                   T(g.rest_twist) + twist * kDegToRad);
+  out[0] = g.cmc_position.cast<T>();
+  out[1] = out[0] + T(g.metacarpal_length) * r.col(2);
+  detail::postRotateY(r, T(mcp * kDegToRad));
+  out[2] = out[1] + T(g.proximal_length) * r.col(2);
+  detail::postRotateY(r, T(ip * kDegToRad));
+  out[3] = out[2] + T(g.distal_length) * r.col(2);
+}
+
+}  // namespace handshape::fitting

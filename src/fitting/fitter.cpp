@@ -1,0 +1,662 @@
+// The landmark fitter (docs/fitting.md): Ceres Levenberg-Marquardt over the
+// 16 controls (bounded by their ranges, controls.h controlRange), a rigid
+// transform (unit quaternion on Ceres' QuaternionManifold, translation in mm)
+// and a uniform scale (bounded by FitOptions' hand-length range).
+//
+// A left hand is fitted as a right hand: the observations are reflected
+// through the world's y-z plane (S = diag(-1, 1, 1)), a right hand is fitted,
+// and the result is reflected back. With the model's mirror M = diag(1, -1, 1)
+// (model-spec §8), a left hand seen at R_L, t is a right hand seen at
+// R_R = S R_L M, t_R = S t, and R_L = S R_R M; both are proper rotations.
+
+#include "handshape/fitting/fitter.h"
+
+#include "handshape/core/assert.h"
+#include "handshape/fitting/templated_kinematics.h"
+#include "handshape/kinematics/forward_kinematics.h"
+
+#include <Eigen/Geometry>
+
+#include "residuals.h"
+#include <algorithm>
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace handshape {
+namespace {
+
+using fitting::ChainResidual;
+using fitting::PalmResidual;
+
+// Palm landmarks in chain order: wrist, thumb CMC, index..pinky MCP.
+constexpr std::array<int, 6> kPalmLandmarks = PalmResidual::kLandmarks;
+constexpr int kThumbFirst = 1;  // thumb CMC; MCP, IP, tip follow
+
+int chainFirstLandmark(int chain) {  // chain 0 = thumb, 1..4 = index..pinky
+  return chain == 0 ? kThumbFirst
+                    : static_cast<int>(mcpLandmark(kFingers[static_cast<std::size_t>(chain - 1)]));
+}
+
+Vec3 mirrorX(const Vec3& v) { return {-v.x(), v.y(), v.z()}; }
+
+// R_L <-> R_R (see the file comment): S R M, an involution.
+Mat3 mirrorRotation(const Mat3& r) {
+  Mat3 m = r;
+  m.row(0) *= -1.0;  // S · R
+  m.col(1) *= -1.0;  // · M
+  return m;
+}
+
+// The fit state in the right-hand frame, laid out as Ceres parameter blocks.
+struct State {
+  double q[4] = {1, 0, 0, 0};  // w, x, y, z
+  double t[3] = {0, 0, 0};
+  double s[1] = {1};
+  double thumb[4] = {10, 0, 0, 0};
+  double fingers[4][3] = {};
+  double* chain(int c) { return c == 0 ? thumb : fingers[c - 1]; }
+};
+
+State stateFrom(const HandshapeControls& controls, const Mat3& rotation, const Vec3& t, double s) {
+  State st;
+  const Quat q(rotation);
+  st.q[0] = q.w();
+  st.q[1] = q.x();
+  st.q[2] = q.y();
+  st.q[3] = q.z();
+  for (int i = 0; i < 3; ++i) st.t[i] = t[i];
+  st.s[0] = s;
+  st.thumb[0] = controls.thumb.spread;
+  st.thumb[1] = controls.thumb.bend;
+  st.thumb[2] = controls.thumb.mcp;
+  st.thumb[3] = controls.thumb.ip;
+  for (std::size_t f = 0; f < 4; ++f) {
+    st.fingers[f][0] = controls.fingers[f].spread;
+    st.fingers[f][1] = controls.fingers[f].bend;
+    st.fingers[f][2] = controls.fingers[f].hook;
+  }
+  return st;
+}
+
+HandshapeControls controlsFrom(const State& st) {
+  HandshapeControls c;
+  c.thumb = {st.thumb[0], st.thumb[1], st.thumb[2], st.thumb[3]};
+  for (std::size_t f = 0; f < 4; ++f)
+    c.fingers[f] = {st.fingers[f][0], st.fingers[f][1], st.fingers[f][2]};
+  return c;
+}
+
+double clampToRange(const JointLimits& limits, Control c, double v) {
+  return controlRange(limits, c).clamp(v);
+}
+
+// Signed angle from a to b about axis (right-hand rule), degrees.
+double signedAngleDeg(const Vec3& a, const Vec3& b, const Vec3& axis) {
+  return toDegrees(std::atan2(a.cross(b).dot(axis), a.dot(b)));
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  // Linear interpolation between closest ranks.
+  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Plain data
+
+ObservedLandmarks ObservedLandmarks::allPresent(
+    const std::array<Vec3, kLandmarkCount>& positions_mm) {
+  ObservedLandmarks o;
+  o.positions_mm = positions_mm;
+  o.weights.fill(1.0);
+  return o;
+}
+
+int ObservedLandmarks::presentCount() const {
+  return static_cast<int>(
+      std::count_if(weights.begin(), weights.end(), [](double w) { return w > 0; }));
+}
+
+std::string_view name(FitTermination t) {
+  switch (t) {
+    case FitTermination::Converged:
+      return "converged";
+    case FitTermination::NoConvergence:
+      return "no_convergence";
+    case FitTermination::InsufficientLandmarks:
+      return "insufficient_landmarks";
+    case FitTermination::Failure:
+      return "failure";
+  }
+  return "unknown";
+}
+
+bool FitOptions::isValid(std::string* why) const {
+  auto fail = [why](const char* message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (!(std::isfinite(huber_scale_mm) && huber_scale_mm >= 0))
+    return fail("huber_scale_mm must be >= 0 (0 disables the robust loss)");
+  if (!(std::isfinite(min_hand_length_mm) && min_hand_length_mm > 0))
+    return fail("min_hand_length_mm must be a positive number");
+  if (!(std::isfinite(max_hand_length_mm) && max_hand_length_mm > min_hand_length_mm))
+    return fail("max_hand_length_mm must be greater than min_hand_length_mm");
+  if (max_iterations < 1) return fail("max_iterations must be at least 1");
+  if (!(std::isfinite(function_tolerance) && function_tolerance > 0))
+    return fail("function_tolerance must be positive");
+  if (!(std::isfinite(parameter_tolerance) && parameter_tolerance > 0))
+    return fail("parameter_tolerance must be positive");
+  if (min_landmarks < 3 || min_landmarks > kLandmarkCount)
+    return fail("min_landmarks must be between 3 and 21");
+  if (!(std::isfinite(cold_restart_rms_mm) && cold_restart_rms_mm >= 0))
+    return fail("cold_restart_rms_mm must be >= 0 (0 disables cold restarts)");
+  return true;
+}
+
+bool FitReport::usable() const {
+  return termination == FitTermination::Converged || termination == FitTermination::NoConvergence;
+}
+
+namespace {
+std::vector<double> presentResiduals(const FitReport& r) {
+  std::vector<double> v;
+  for (const std::optional<double>& d : r.residual_mm)
+    if (d) v.push_back(*d);
+  return v;
+}
+}  // namespace
+
+double FitReport::medianResidualMm() const { return percentile(presentResiduals(*this), 0.5); }
+
+double FitReport::percentileResidualMm(double p) const {
+  return percentile(presentResiduals(*this), p);
+}
+
+double FitReport::rmsResidualMm() const {
+  const std::vector<double> v = presentResiduals(*this);
+  if (v.empty()) return 0.0;
+  double sum = 0;
+  for (double d : v) sum += d * d;
+  return std::sqrt(sum / static_cast<double>(v.size()));
+}
+
+std::string FitReport::briefReport() const {
+  char buffer[256];
+  const std::string_view what = name(termination);
+  if (!usable()) {
+    std::snprintf(buffer, sizeof buffer, "%.*s: %s", static_cast<int>(what.size()), what.data(),
+                  message.c_str());
+    return buffer;
+  }
+  std::snprintf(
+      buffer, sizeof buffer,
+      "%.*s in %d iterations (%s), cost %.4g -> %.4g, residual median %.1f mm, max %.1f mm",
+      static_cast<int>(what.size()), what.data(), iterations,
+      cold_restarted ? "warm, restarted cold" : (warm_started ? "warm" : "cold"), initial_cost,
+      final_cost, medianResidualMm(), percentileResidualMm(1.0));
+  return buffer;
+}
+
+std::array<Vec3, kLandmarkCount> HandFit::landmarks(const HandModel& model, Side side) const {
+  HandPose pose;
+  poseFromControls(model, controls, pose, nullptr, {.side = side});
+  std::array<Vec3, kLandmarkCount> out;
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = root.apply(scale * pose.landmarks[i]);
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// Fitter
+
+Fitter::Fitter(const HandModel& model, const FitOptions& options)
+    : model_(model), options_(options) {
+  std::string why;
+  HANDSHAPE_ASSERT(options.isValid(&why), "Fitter: invalid FitOptions (check isValid first)");
+}
+
+namespace {
+
+// Everything about one frame in the right-hand frame.
+struct Frame {
+  std::array<Vec3, kLandmarkCount> obs;  // mirrored for a left hand
+  std::array<double, kLandmarkCount> w;
+  bool present(int l) const { return w[static_cast<std::size_t>(l)] > 0; }
+  const Vec3& at(int l) const { return obs[static_cast<std::size_t>(l)]; }
+};
+
+Frame rightHandFrame(const ObservedLandmarks& o, Side side) {
+  Frame f;
+  for (std::size_t i = 0; i < kLandmarkCount; ++i) {
+    HANDSHAPE_ASSERT(std::isfinite(o.weights[i]) && o.weights[i] >= 0,
+                     "landmark weights must be finite and >= 0");
+    f.w[i] = o.weights[i];
+    HANDSHAPE_ASSERT(f.w[i] == 0 || o.positions_mm[i].allFinite(),
+                     "present landmarks must be finite (give missing ones weight 0)");
+    f.obs[i] = side == Side::Left ? mirrorX(o.positions_mm[i]) : o.positions_mm[i];
+  }
+  return f;
+}
+
+int palmPresent(const Frame& f) {
+  int n = 0;
+  for (int l : kPalmLandmarks) n += f.present(l) ? 1 : 0;
+  return n;
+}
+
+std::array<Vec3, kLandmarkCount> modelLandmarks(const HandModel& model,
+                                                const HandshapeControls& controls) {
+  HandPose pose;
+  poseFromControls(model, controls, pose);
+  return pose.landmarks;
+}
+
+}  // namespace
+
+namespace {
+
+// Each chain's controls read off the observed landmarks, given the palm's
+// pose (right-hand frame): the closed-form part of the cold start, and the
+// alternative start of the finger-branch check in solveFrame.
+HandshapeControls readControls(const HandModel& model, const Frame& f, const Mat3& rotation,
+                               const Vec3& translation, double scale) {
+  const JointLimits& limits = model.limits();
+  const std::array<Vec3, kLandmarkCount> rest = modelLandmarks(model, HandshapeControls{});
+  // Observed landmarks in the palm frame at the model's size.
+  auto palm = [&](int l) -> Vec3 { return rotation.transpose() * (f.at(l) - translation) / scale; };
+  auto base = [&](int l) -> Vec3 {
+    return f.present(l) ? palm(l) : rest[static_cast<std::size_t>(l)];
+  };
+
+  HandshapeControls c;
+  // Thumb: the metacarpal's direction gives θ and φ (forward_kinematics.cpp:
+  // it points along (sin θ sin φ, cos θ sin φ, cos φ)); the hinges are the
+  // signed angles between successive bones about the MCP axis.
+  {
+    const int l0 = kThumbFirst;
+    if (f.present(l0 + 1)) {
+      const Vec3 d1 = (palm(l0 + 1) - base(l0)).normalized();
+      c.thumb.spread = clampToRange(limits, Control::ThumbSpread,
+                                    toDegrees(std::acos(std::clamp(d1.z(), -1.0, 1.0))));
+      c.thumb.bend =
+          clampToRange(limits, Control::ThumbBend, toDegrees(std::atan2(d1.x(), d1.y())));
+      const ThumbJoints j = thumbJoints(limits, c.thumb);
+      const Mat3 r = fitting::detail::rotationZXZ(-j.cmc_bend, -j.cmc_spread,
+                                                  model.thumb().rest_twist + j.cmc_twist);
+      const Vec3 axis = r.col(1);
+      if (f.present(l0 + 2)) {
+        const Vec3 d2 = (palm(l0 + 2) - palm(l0 + 1)).normalized();
+        c.thumb.mcp = clampToRange(limits, Control::ThumbMcp, signedAngleDeg(d1, d2, axis));
+        if (f.present(l0 + 3)) {
+          const Vec3 d3 = (palm(l0 + 3) - palm(l0 + 2)).normalized();
+          c.thumb.ip = clampToRange(limits, Control::ThumbIp, signedAngleDeg(d2, d3, axis));
+        }
+      }
+    }
+  }
+  // Fingers: the three bones of a finger lie in its bend plane, the x-z plane
+  // of R_x(radiation + spread) · R_z(q + twist(spread)) (forward_kinematics.cpp),
+  // whatever its MCP, PIP and DIP angles. So the spread is the one whose
+  // plane best contains the observed bones (a 1° scan over the range, refined
+  // by a parabola; a small pull toward 0 breaks the tie of a finger pointing
+  // along the spread axis), and the joint angles are the bones' angles in
+  // that plane. The controls give PIP = max(bend - 90, hook) and DIP = 2/3
+  // hook (§3.3, §4): a PIP beyond 1.5 × DIP with the MCP near its limit is
+  // bend past 90; otherwise hook takes the mean of what PIP and DIP say.
+  for (Finger finger : kFingers) {
+    const FingerGeometry& g = model.finger(finger);
+    const int l0 = static_cast<int>(mcpLandmark(finger));
+    if (!f.present(l0 + 1)) continue;
+    FingerControls& fc = c.finger(finger);
+    std::array<Vec3, 3> bones;
+    int bone_count = 1;
+    bones[0] = (palm(l0 + 1) - base(l0)).normalized();
+    for (int k = 2; k <= 3 && f.present(l0 + k) && f.present(l0 + k - 1); ++k)
+      bones[static_cast<std::size_t>(bone_count++)] =
+          (palm(l0 + k) - palm(l0 + k - 1)).normalized();
+    auto frameFor = [&](double spread_deg) {
+      FingerControls probe;
+      probe.spread = spread_deg;
+      const FingerJoints j = fingerJoints(limits, probe);
+      return fitting::detail::rotationXZY(g.radiation + j.mcp_spread,
+                                          g.convergence_twist + j.mcp_twist, 0.0);
+    };
+    auto score = [&](double spread_deg) {
+      const Vec3 y = frameFor(spread_deg).col(1);
+      double sum = 1e-7 * spread_deg * spread_deg;
+      for (int k = 0; k < bone_count; ++k)
+        sum += std::pow(y.dot(bones[static_cast<std::size_t>(k)]), 2);
+      return sum;
+    };
+    const RangeDeg range = limits.finger_mcp_spread;
+    double best = range.min, best_score = score(range.min);
+    for (double sp = range.min + 1.0; sp <= range.max; sp += 1.0)
+      if (const double v = score(sp); v < best_score) best = sp, best_score = v;
+    if (best > range.min && best < range.max) {
+      const double lo = score(best - 1.0), hi = score(best + 1.0);
+      const double curvature = lo - 2.0 * best_score + hi;
+      if (curvature > 0)
+        best = std::clamp(best + 0.5 * (lo - hi) / curvature, best - 1.0, best + 1.0);
+    }
+    fc.spread = best;
+    const Mat3 r0 = frameFor(best);
+    const Vec3 axis = r0.col(1);
+    const double mcp_bend = toDegrees(std::atan2(r0.col(0).dot(bones[0]), r0.col(2).dot(bones[0])));
+    fc.bend = mcp_bend;
+    double pip = 0, dip = 0;
+    if (bone_count >= 2) pip = signedAngleDeg(bones[0], bones[1], axis);
+    if (bone_count >= 3) dip = signedAngleDeg(bones[1], bones[2], axis);
+    const bool have_dip = bone_count >= 3;
+    const double hook_from_dip = 1.5 * dip;
+    if (have_dip && mcp_bend > 75.0 && pip > hook_from_dip + 1.0) {
+      fc.hook = std::clamp(hook_from_dip, 0.0, limits.finger_pip.max);
+      fc.bend = 90.0 + pip;
+    } else {
+      fc.hook =
+          std::clamp(have_dip ? 0.5 * (pip + hook_from_dip) : pip, 0.0, limits.finger_pip.max);
+    }
+    fc.bend = clampToRange(limits, static_cast<Control>(5 + 3 * static_cast<int>(finger)), fc.bend);
+  }
+  return c;
+}
+
+}  // namespace
+
+HandFit Fitter::coldStart(const ObservedLandmarks& observed) const {
+  // Closed-form start: (1) a similarity (Umeyama) from the model's palm
+  // landmarks, which no control moves, to the observed ones; (2) in the palm
+  // frame so found, each chain's joint angles read off its landmarks.
+  const Frame f = rightHandFrame(observed, options_.side);
+  const std::array<Vec3, kLandmarkCount> rest = modelLandmarks(model_, HandshapeControls{});
+  std::vector<int> used;
+  for (int l : kPalmLandmarks)
+    if (f.present(l)) used.push_back(l);
+  HANDSHAPE_ASSERT(used.size() >= 3, "coldStart needs 3 palm landmarks (checked by fit)");
+  Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(used.size()));
+  Eigen::Matrix3Xd dst(3, static_cast<Eigen::Index>(used.size()));
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    src.col(static_cast<Eigen::Index>(i)) = rest[static_cast<std::size_t>(used[i])];
+    dst.col(static_cast<Eigen::Index>(i)) = f.at(used[i]);
+  }
+  const Eigen::Matrix4d sim = Eigen::umeyama(src, dst, true);
+  double scale = sim.block<3, 1>(0, 0).norm();
+  const Mat3 rotation = sim.block<3, 3>(0, 0) / scale;
+  const Vec3 translation = sim.block<3, 1>(0, 3);
+  scale = std::clamp(scale, options_.min_hand_length_mm / model_.handLength(),
+                     options_.max_hand_length_mm / model_.handLength());
+
+  HandFit start;
+  start.controls = readControls(model_, f, rotation, translation, scale);
+  const bool left = options_.side == Side::Left;
+  start.root = {left ? mirrorRotation(rotation) : rotation,
+                left ? mirrorX(translation) : translation};
+  start.scale = scale;
+  return start;
+}
+
+namespace {
+
+// Builds the bounded problem for one frame and runs Levenberg-Marquardt from
+// `st`, leaving the solution in `st`.
+void runSolver(const HandModel& model, const FitOptions& options, const Frame& f, State& st,
+               ceres::Solver::Summary& summary) {
+  const JointLimits& limits = model.limits();
+  const bool bones = options.residual == FitResidual::BoneDirections;
+  const double huber = options.huber_scale_mm;
+
+  // Start strictly inside the bounds (a warm start may come from other options).
+  for (int i = 0; i < kControlCount; ++i) {
+    const auto c = static_cast<Control>(i);
+    double* block = i < 4 ? st.thumb : st.fingers[(i - 4) / 3];
+    double& v = block[i < 4 ? i : (i - 4) % 3];
+    v = controlRange(limits, c).clamp(v);
+  }
+  const double s_min = options.min_hand_length_mm / model.handLength();
+  const double s_max = options.max_hand_length_mm / model.handLength();
+  st.s[0] = std::clamp(st.s[0], s_min, s_max);
+  ceres::Problem problem;
+  problem.AddParameterBlock(st.q, 4, new ceres::QuaternionManifold);
+  problem.AddParameterBlock(st.t, 3);
+  problem.AddParameterBlock(st.s, 1);
+  problem.SetParameterLowerBound(st.s, 0, s_min);
+  problem.SetParameterUpperBound(st.s, 0, s_max);
+  for (int chain = 0; chain < 5; ++chain) {
+    const int n = chain == 0 ? 4 : 3;
+    problem.AddParameterBlock(st.chain(chain), n);
+    for (int k = 0; k < n; ++k) {
+      const auto c = static_cast<Control>(chain == 0 ? k : 4 + 3 * (chain - 1) + k);
+      const RangeDeg r = controlRange(limits, c);
+      problem.SetParameterLowerBound(st.chain(chain), k, r.min);
+      problem.SetParameterUpperBound(st.chain(chain), k, r.max);
+    }
+  }
+
+  // Palm landmarks: positions.
+  {
+    const std::array<Vec3, kLandmarkCount> rest = modelLandmarks(model, HandshapeControls{});
+    auto* palm = new PalmResidual;
+    for (std::size_t i = 0; i < kPalmLandmarks.size(); ++i) {
+      const auto l = static_cast<std::size_t>(kPalmLandmarks[i]);
+      palm->model_mm[i] = rest[l];
+      palm->observed_mm[i] = f.w[l] > 0 ? f.obs[l] : Vec3::Zero();
+      palm->sqrt_weight[i] = std::sqrt(f.w[l]);
+    }
+    palm->huber_scale = huber;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PalmResidual, 18, 4, 3, 1>(palm),
+                             nullptr, st.q, st.t, st.s);
+  }
+
+  // Chains: positions, or bone directions at the model's bone lengths.
+  for (int chain = 0; chain < 5; ++chain) {
+    const int l0 = chainFirstLandmark(chain);
+    std::array<double, 3> lengths{};
+    if (chain == 0) {
+      const ThumbGeometry& g = model.thumb();
+      lengths = {g.metacarpal_length, g.proximal_length, g.distal_length};
+    } else {
+      const FingerGeometry& g = model.finger(kFingers[static_cast<std::size_t>(chain - 1)]);
+      lengths = {g.proximal_length, g.middle_length, g.distal_length};
+    }
+    std::array<Vec3, 3> target;
+    target.fill(Vec3::Zero());
+    std::array<double, 3> sqrt_weight{};
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const int l = l0 + k + 1;
+      if (!bones) {
+        sqrt_weight[i] = std::sqrt(f.w[static_cast<std::size_t>(l)]);
+        target[i] = f.present(l) ? f.at(l) : Vec3::Zero();
+        continue;
+      }
+      // A bone needs both ends; its weight is the smaller of the two.
+      const double w =
+          std::min(f.w[static_cast<std::size_t>(l)], f.w[static_cast<std::size_t>(l - 1)]);
+      const Vec3 bone = w > 0 ? Vec3(f.at(l) - f.at(l - 1)) : Vec3::Zero();
+      if (w > 0 && bone.norm() > 1e-6) {
+        sqrt_weight[i] = std::sqrt(w);
+        target[i] = bone.normalized() * lengths[i];
+      }
+    }
+    if (chain == 0) {
+      auto* r = new ChainResidual<true>;
+      r->thumb = &model.thumb();
+      r->limits = &limits;
+      r->bone_directions = bones;
+      r->target = target;
+      r->sqrt_weight = sqrt_weight;
+      r->huber_scale = huber;
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<ChainResidual<true>, 9, 4, 3, 1, 4>(r), nullptr, st.q,
+          st.t, st.s, st.thumb);
+    } else {
+      auto* r = new ChainResidual<false>;
+      r->finger = &model.finger(kFingers[static_cast<std::size_t>(chain - 1)]);
+      r->limits = &limits;
+      r->bone_directions = bones;
+      r->target = target;
+      r->sqrt_weight = sqrt_weight;
+      r->huber_scale = huber;
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<ChainResidual<false>, 9, 4, 3, 1, 3>(r), nullptr, st.q,
+          st.t, st.s, st.chain(chain));
+    }
+  }
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.gradient_tolerance = 1e-12;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  ceres::Solve(so, &problem, &summary);
+}
+
+}  // namespace
+
+HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, bool warm) const {
+  const Frame f = rightHandFrame(observed, options_.side);
+  const bool left = options_.side == Side::Left;
+  const JointLimits& limits = model_.limits();
+
+  State st =
+      stateFrom(start.controls, left ? mirrorRotation(start.root.rotation) : start.root.rotation,
+                left ? mirrorX(start.root.translation) : start.root.translation, start.scale);
+  ceres::Solver::Summary summary;
+  runSolver(model_, options_, f, st, summary);
+  int iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+
+  // Finger branch check. Bend past 90 moves the PIP only once it exceeds the
+  // hook (PIP = max(bend - 90, hook), §4), so with the MCP at 90 the cost is
+  // flat in bend over [90, 90 + hook]: a fit that arrives there on the hook's
+  // side cannot see that a larger bend (and a smaller hook) would explain a
+  // PIP bent more than 1.5 × DIP. Where that is possible, restart those
+  // fingers from their angles read at the fitted pose, and keep the better.
+  if (summary.IsSolutionUsable()) {
+    const Mat3 r = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).normalized().toRotationMatrix();
+    const HandshapeControls read =
+        readControls(model_, f, r, Vec3(st.t[0], st.t[1], st.t[2]), st.s[0]);
+    State alt = st;
+    bool changed = false;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double bend = st.fingers[i][1], hook = st.fingers[i][2];
+      const FingerControls& fr = read.fingers[i];
+      const bool flat =
+          bend >= limits.finger_mcp_bend.max - 1.0 && bend - limits.finger_mcp_bend.max < hook;
+      if (flat && fr.bend - limits.finger_mcp_bend.max > fr.hook) {
+        alt.fingers[i][1] = fr.bend;
+        alt.fingers[i][2] = fr.hook;
+        changed = true;
+      }
+    }
+    if (changed) {
+      ceres::Solver::Summary alt_summary;
+      runSolver(model_, options_, f, alt, alt_summary);
+      iterations += alt_summary.num_successful_steps + alt_summary.num_unsuccessful_steps;
+      if (alt_summary.IsSolutionUsable() && alt_summary.final_cost < summary.final_cost) {
+        alt_summary.initial_cost = summary.initial_cost;
+        st = alt;
+        summary = alt_summary;
+      }
+    }
+  }
+
+  HandFit fit = start;
+  fit.report = FitReport{};
+  FitReport& report = fit.report;
+  report.message = summary.message;
+  report.iterations = iterations;
+  report.initial_cost = summary.initial_cost;
+  report.final_cost = summary.final_cost;
+  report.warm_started = warm;
+  switch (summary.termination_type) {
+    case ceres::CONVERGENCE:
+    case ceres::USER_SUCCESS:
+      report.termination = FitTermination::Converged;
+      break;
+    case ceres::NO_CONVERGENCE:
+      report.termination = FitTermination::NoConvergence;
+      break;
+    default:
+      report.termination = FitTermination::Failure;
+      break;
+  }
+  if (report.usable()) {
+    fit.controls = controlsFrom(st);
+    const Quat q = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).normalized();
+    const Mat3 r = q.toRotationMatrix();
+    const Vec3 t(st.t[0], st.t[1], st.t[2]);
+    fit.root = {left ? mirrorRotation(r) : r, left ? mirrorX(t) : t};
+    fit.scale = st.s[0];
+  }
+  const std::array<Vec3, kLandmarkCount> fitted = fit.landmarks(model_, options_.side);
+  for (std::size_t i = 0; i < kLandmarkCount; ++i)
+    report.residual_mm[i] =
+        observed.weights[i] > 0
+            ? std::optional<double>((fitted[i] - observed.positions_mm[i]).norm())
+            : std::nullopt;
+  return fit;
+}
+
+HandFit Fitter::fit(const ObservedLandmarks& observed, const HandFit* warm_start) const {
+  const Frame f = rightHandFrame(observed, options_.side);
+  const int present = observed.presentCount();
+  const int palm = palmPresent(f);
+  if (present < options_.min_landmarks || palm < 3) {
+    HandFit none = warm_start != nullptr ? *warm_start : HandFit{};
+    none.report = FitReport{};
+    none.report.termination = FitTermination::InsufficientLandmarks;
+    none.report.message = std::to_string(present) + " landmarks present (" + std::to_string(palm) +
+                          " on the palm); need " + std::to_string(options_.min_landmarks) +
+                          ", of which 3 on the palm";
+    none.report.warm_started = warm_start != nullptr;
+    return none;
+  }
+  if (warm_start != nullptr && warm_start->report.usable()) {
+    HandFit warm = solve(observed, *warm_start, true);
+    if (options_.cold_restart_rms_mm <= 0 || !warm.report.usable() ||
+        warm.report.rmsResidualMm() <= options_.cold_restart_rms_mm)
+      return warm;
+    HandFit cold = solve(observed, coldStart(observed), false);
+    if (cold.report.usable() && cold.report.final_cost < warm.report.final_cost) {
+      cold.report.warm_started = true;
+      cold.report.cold_restarted = true;
+      cold.report.iterations += warm.report.iterations;
+      return cold;
+    }
+    return warm;
+  }
+  return solve(observed, coldStart(observed), false);
+}
+
+std::vector<HandFit> fitSequence(const Fitter& fitter, std::span<const ObservedLandmarks> frames,
+                                 const FitProgress& progress) {
+  std::vector<HandFit> fits;
+  fits.reserve(frames.size());
+  const HandFit* last_usable = nullptr;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    fits.push_back(fitter.fit(frames[i], last_usable));
+    // A frame that could not be fitted breaks the warm-start chain, so the
+    // next frame starts cold rather than from a pose seen long ago.
+    last_usable = fits.back().report.usable() ? &fits.back() : nullptr;
+    if (progress) progress(i + 1, frames.size());
+  }
+  return fits;
+}
+
+}  // namespace handshape

@@ -1,0 +1,100 @@
+// Nearest named handshape (docs/fitting.md, "Nearest handshape").
+
+#include "handshape/fitting/nearest_handshape.h"
+
+#include "handshape/formats/handshape_json.h"
+#include "handshape/kinematics/forward_kinematics.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace handshape {
+namespace {
+
+// The 15 landmarks the controls move: thumb MCP, IP, tip; each finger's PIP,
+// DIP, tip (model/digits.h order).
+constexpr std::array<int, 15> kMovingLandmarks = {2,  3,  4,  6,  7,  8,  10, 11,
+                                                  12, 14, 15, 16, 18, 19, 20};
+
+std::array<Vec3, 15> movingLandmarks(const HandModel& model, const HandshapeControls& controls) {
+  HandPose pose;
+  poseFromControls(model, controls, pose);
+  std::array<Vec3, 15> out;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = pose.landmarks[static_cast<std::size_t>(kMovingLandmarks[i])];
+  return out;
+}
+
+double meanDistance(const std::array<Vec3, 15>& a, const std::array<Vec3, 15>& b) {
+  double sum = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]).norm();
+  return sum / static_cast<double>(a.size());
+}
+
+}  // namespace
+
+Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    return Error{std::string("not valid JSON: ") + e.what()};
+  }
+  const nlohmann::json* list = &doc;
+  std::string where = "";
+  if (doc.is_object()) {
+    if (!doc.contains("handshapes"))
+      return Error{"expected an array or an object with \"handshapes\""};
+    list = &doc["handshapes"];
+    where = "handshapes";
+  }
+  if (!list->is_array())
+    return Error{(where.empty() ? "top level" : where) + ": expected an array"};
+  std::vector<NamedHandshape> out;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    Result<Handshape> h = handshapeFromJson((*list)[i]);
+    if (!h) return Error{at + ": " + h.error()};
+    if (h.value().name.empty()) return Error{at + ": needs a non-empty \"name\""};
+    for (const NamedHandshape& seen : out)
+      if (seen.name == h.value().name) return Error{at + ": duplicate name \"" + seen.name + "\""};
+    out.push_back({h.value().name, h.value().controls});
+  }
+  if (out.empty()) return Error{"no handshapes in the list"};
+  return out;
+}
+
+double handshapeDistance(const HandModel& model, const HandshapeControls& a,
+                         const HandshapeControls& b) {
+  return meanDistance(movingLandmarks(model, a), movingLandmarks(model, b));
+}
+
+HandshapeMatcher::HandshapeMatcher(const HandModel& model,
+                                   std::span<const NamedHandshape> candidates)
+    : model_(model) {
+  names_.reserve(candidates.size());
+  landmarks_.reserve(candidates.size());
+  for (const NamedHandshape& c : candidates) {
+    names_.push_back(c.name);
+    landmarks_.push_back(movingLandmarks(model_, c.controls));
+  }
+}
+
+std::vector<HandshapeMatch> HandshapeMatcher::nearest(const HandshapeControls& controls,
+                                                      std::size_t count) const {
+  const std::array<Vec3, 15> query = movingLandmarks(model_, controls);
+  std::vector<double> distance(landmarks_.size());
+  for (std::size_t i = 0; i < landmarks_.size(); ++i)
+    distance[i] = meanDistance(query, landmarks_[i]);
+  std::vector<std::size_t> order(landmarks_.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return distance[a] < distance[b]; });
+  order.resize(std::min(count, order.size()));
+  std::vector<HandshapeMatch> out;
+  out.reserve(order.size());
+  for (std::size_t i : order) out.push_back({i, names_[i], distance[i]});
+  return out;
+}
+
+}  // namespace handshape

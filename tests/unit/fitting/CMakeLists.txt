@@ -1,0 +1,11 @@
+# The fitter: templated kinematics against FK, Jacobians against finite
+# differences, synthetic recovery and robustness, nearest handshape.
+handshape_add_test(fitting_test
+  templated_kinematics_test.cpp
+  jacobian_test.cpp
+  fitter_test.cpp
+  nearest_handshape_test.cpp
+  LIBS Ceres::ceres)
+# jacobian_test checks the private residual blocks of src/fitting.
+target_include_directories(fitting_test PRIVATE ${PROJECT_SOURCE_DIR}/src/fitting)
+target_compile_definitions(fitting_test PRIVATE HANDSHAPE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

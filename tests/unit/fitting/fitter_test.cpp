@@ -1,0 +1,398 @@
+// The fitter on synthetic data: recovery without noise, accuracy with noise,
+// missing landmarks, outliers, left hands, warm starts, MediaPipe-like
+// skeletons, options and reports.
+
+#include "handshape/fitting/fitter.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic.h"
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace handshape {
+namespace {
+
+using testing::SyntheticHand;
+
+const HandModel& model() { return HandModel::standard(); }
+
+// The issue's criteria (docs/fitting.md, "Measured").
+constexpr double kRecoveryDeg = 1.0;         // noise-free control recovery
+constexpr double kNoisyMedianErrorMm = 4.0;  // σ = 5 mm: median joint-centre error
+constexpr double kNoiseSigmaMm = 5.0;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Distances between fitted and true world landmarks, mm.
+std::vector<double> landmarkErrors(const HandFit& fit, const SyntheticHand& truth) {
+  const std::array<Vec3, kLandmarkCount> fitted = fit.landmarks(model(), truth.side);
+  std::vector<double> e;
+  for (std::size_t i = 0; i < kLandmarkCount; ++i)
+    e.push_back((fitted[i] - truth.landmarks[i]).norm());
+  return e;
+}
+
+// Controls that 21 landmarks determine are recovered to `tol` degrees. Where
+// they do not determine a control, the test checks what they do determine:
+// - bend beyond 90 with hook >= bend - 90: the MCP is at 90 and the PIP is the
+//   hook's, so any bend in [90, 90 + hook] poses the same hand (§4);
+// - spread of a finger bent ~90 at the MCP and straight beyond: the spread
+//   then turns the finger about its own axis.
+void expectControlsRecovered(const HandshapeControls& fit, const HandshapeControls& truth,
+                             double tol, const std::string& label) {
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<Control>(i);
+    EXPECT_NEAR(get(fit, c), get(truth, c), tol) << label << " " << name(c);
+  }
+  for (Finger f : kFingers) {
+    const FingerControls& a = fit.finger(f);
+    const FingerControls& b = truth.finger(f);
+    const std::string what = label + " " + std::string(name(f));
+    EXPECT_NEAR(a.hook, b.hook, tol) << what << ".hook";
+    if (b.bend > 90 - tol && b.hook >= b.bend - 90) {
+      EXPECT_GE(a.bend, 90 - tol) << what << ".bend (hidden by the hook)";
+      EXPECT_LE(a.bend, 90 + a.hook + tol) << what << ".bend (hidden by the hook)";
+    } else {
+      EXPECT_NEAR(a.bend, b.bend, tol) << what << ".bend";
+    }
+    const double pip = std::max(std::clamp(b.bend - 90, 0.0, 120.0), b.hook);
+    const bool spread_hidden = b.bend > 80 && pip < 10;
+    if (!spread_hidden) {
+      EXPECT_NEAR(a.spread, b.spread, tol) << what << ".spread";
+    }
+  }
+}
+
+TEST(FitOptions, DefaultsAreValidAndBadValuesAreNamed) {
+  std::string why;
+  EXPECT_TRUE(FitOptions{}.isValid(&why)) << why;
+  auto rejects = [](FitOptions o, const std::string& field) {
+    std::string reason;
+    EXPECT_FALSE(o.isValid(&reason)) << field;
+    EXPECT_NE(reason.find(field), std::string::npos) << reason;
+  };
+  FitOptions o;
+  o.huber_scale_mm = -1;
+  rejects(o, "huber_scale_mm");
+  o = {};
+  o.min_hand_length_mm = 0;
+  rejects(o, "min_hand_length_mm");
+  o = {};
+  o.max_hand_length_mm = o.min_hand_length_mm;
+  rejects(o, "max_hand_length_mm");
+  o = {};
+  o.max_iterations = 0;
+  rejects(o, "max_iterations");
+  o = {};
+  o.function_tolerance = std::nan("");
+  rejects(o, "function_tolerance");
+  o = {};
+  o.min_landmarks = 2;
+  rejects(o, "min_landmarks");
+  o = {};
+  o.cold_restart_rms_mm = -3;
+  rejects(o, "cold_restart_rms_mm");
+  EXPECT_FALSE(o.isValid(nullptr));  // null `why` is allowed
+}
+
+TEST(Fitter, RecoversNamedHandshapesWithoutNoise) {
+  std::mt19937 rng(21);
+  const Fitter fitter(model());
+  for (const NamedHandshape& shape : testing::namedTestHandshapes()) {
+    for (int k = 0; k < 2; ++k) {
+      const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng);
+      const HandFit fit = fitter.fit(testing::observe(truth, 0, rng));
+      ASSERT_EQ(fit.report.termination, FitTermination::Converged)
+          << shape.name << ": " << fit.report.message;
+      expectControlsRecovered(fit.controls, truth.controls, kRecoveryDeg, shape.name);
+      EXPECT_NEAR(fit.scale, truth.scale, 1e-4) << shape.name;
+      EXPECT_LT(fit.report.percentileResidualMm(1.0), 0.05) << shape.name;
+    }
+  }
+}
+
+TEST(Fitter, RecoversRandomControlsWithoutNoise) {
+  std::mt19937 rng(22);
+  const Fitter fitter(model());
+  int converged_to_truth = 0;
+  const int trials = 40;
+  for (int trial = 0; trial < trials; ++trial) {
+    const SyntheticHand truth =
+        testing::syntheticHand(model(), testing::randomControls(model(), rng), rng);
+    const HandFit fit = fitter.fit(testing::observe(truth, 0, rng));
+    ASSERT_TRUE(fit.report.usable()) << fit.report.message;
+    expectControlsRecovered(
+        fit.controls, truth.controls, kRecoveryDeg,
+        "trial " + std::to_string(trial) + " (" + fit.report.briefReport() + ")");
+    if (fit.report.percentileResidualMm(1.0) < 0.05) ++converged_to_truth;
+  }
+  EXPECT_EQ(converged_to_truth, trials);
+}
+
+TEST(Fitter, MedianJointCentreErrorWithFiveMillimetreNoise) {
+  // The issue's measure: joint centres, i.e. the 16 landmarks that are not
+  // fingertips (model-spec §2: "a tip is the distal end of the distal
+  // phalanx"). All 21 are reported too; docs/fitting.md quotes both.
+  std::mt19937 rng(23);
+  const Fitter fitter(model());
+  std::vector<double> joints, all;
+  const std::vector<NamedHandshape> shapes = testing::namedTestHandshapes();
+  for (int k = 0; k < 4; ++k)
+    for (const NamedHandshape& shape : shapes) {
+      const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng);
+      const HandFit fit = fitter.fit(testing::observe(truth, kNoiseSigmaMm, rng));
+      ASSERT_TRUE(fit.report.usable()) << fit.report.message;
+      const std::vector<double> e = landmarkErrors(fit, truth);
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        all.push_back(e[i]);
+        const bool tip = i == 4 || i == 8 || i == 12 || i == 16 || i == 20;
+        if (!tip) joints.push_back(e[i]);
+      }
+    }
+  const double med = median(joints);
+  RecordProperty("median_joint_centre_error_mm", std::to_string(med));
+  RecordProperty("median_landmark_error_mm", std::to_string(median(all)));
+  EXPECT_LE(med, kNoisyMedianErrorMm);
+  // Every landmark, tips included, must still beat the raw observations
+  // (median |noise| = 1.54 σ = 7.7 mm) by a wide margin.
+  EXPECT_LT(median(all), 0.6 * 1.54 * kNoiseSigmaMm);
+}
+
+TEST(Fitter, MissingLandmarksAreIgnoredAndReportedAsMissing) {
+  std::mt19937 rng(24);
+  const Fitter fitter(model());
+  for (const NamedHandshape& shape : testing::namedTestHandshapes()) {
+    const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng);
+    ObservedLandmarks obs = testing::observe(truth, 0, rng);
+    // Mid-finger landmarks: the rest of each finger, with its correlations,
+    // still determines it. (Not the thumb: with its IP missing, its MCP and
+    // IP are a two-link chain that reaches the tip two ways.)
+    for (Landmark l : {Landmark::IndexDip, Landmark::MiddlePip, Landmark::RingDip}) {
+      obs.weights[index(l)] = 0;
+      obs.positions_mm[index(l)] = Vec3(1e6, -1e6, 1e6);  // garbage: must be ignored
+    }
+    const HandFit fit = fitter.fit(obs);
+    ASSERT_TRUE(fit.report.usable()) << shape.name << ": " << fit.report.message;
+    EXPECT_FALSE(fit.report.residual_mm[index(Landmark::MiddlePip)].has_value());
+    EXPECT_TRUE(fit.report.residual_mm[index(Landmark::MiddleDip)].has_value());
+    expectControlsRecovered(fit.controls, truth.controls, kRecoveryDeg,
+                            shape.name + " (3 missing)");
+    // The missing landmarks themselves come out where they are.
+    const std::vector<double> e = landmarkErrors(fit, truth);
+    EXPECT_LT(e[index(Landmark::MiddlePip)], 0.5) << shape.name;
+  }
+}
+
+TEST(Fitter, TooFewLandmarksIsReportedAndKeepsTheWarmStart) {
+  std::mt19937 rng(25);
+  const Fitter fitter(model());
+  const SyntheticHand truth = testing::syntheticHand(model(), HandshapeControls{}, rng);
+  const HandFit good = fitter.fit(testing::observe(truth, 0, rng));
+  ASSERT_TRUE(good.report.usable());
+  ObservedLandmarks few = testing::observe(truth, 0, rng);
+  few.weights.fill(0);
+  for (Landmark l : {Landmark::Wrist, Landmark::IndexMcp, Landmark::IndexTip, Landmark::PinkyTip})
+    few.weights[index(l)] = 1;
+  const HandFit none = fitter.fit(few, &good);
+  EXPECT_EQ(none.report.termination, FitTermination::InsufficientLandmarks);
+  EXPECT_FALSE(none.report.usable());
+  EXPECT_NE(none.report.message.find("4 landmarks"), std::string::npos) << none.report.message;
+  EXPECT_EQ(none.controls, good.controls);
+  // Enough landmarks but only two on the palm: the pose cannot be fixed.
+  ObservedLandmarks no_palm = testing::observe(truth, 0, rng);
+  for (int l : {1, 5, 9, 13}) no_palm.weights[static_cast<std::size_t>(l)] = 0;
+  EXPECT_EQ(fitter.fit(no_palm).report.termination, FitTermination::InsufficientLandmarks);
+}
+
+TEST(Fitter, OutliersBarelyMoveTheRobustFit) {
+  std::mt19937 rng(26);
+  FitOptions least_squares;
+  least_squares.huber_scale_mm = 0;
+  const Fitter robust(model()), plain(model(), least_squares);
+  std::vector<double> robust_errors, plain_errors;
+  const std::array<Landmark, 2> outliers = {Landmark::IndexTip, Landmark::RingPip};
+  for (const NamedHandshape& shape : testing::namedTestHandshapes()) {
+    const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng);
+    ObservedLandmarks obs = testing::observe(truth, 1.0, rng);
+    for (Landmark l : outliers) obs.positions_mm[index(l)] += Vec3(60, -50, 40);  // ~90 mm off
+    for (const auto& [fitter, errors] :
+         {std::pair{&robust, &robust_errors}, {&plain, &plain_errors}}) {
+      const HandFit fit = fitter->fit(obs);
+      ASSERT_TRUE(fit.report.usable());
+      const std::vector<double> e = landmarkErrors(fit, truth);
+      for (std::size_t i = 0; i < e.size(); ++i)
+        if (i != index(outliers[0]) && i != index(outliers[1])) errors->push_back(e[i]);
+    }
+  }
+  const double robust_p90 = [&] {
+    std::sort(robust_errors.begin(), robust_errors.end());
+    return robust_errors[robust_errors.size() * 9 / 10];
+  }();
+  const double plain_p90 = [&] {
+    std::sort(plain_errors.begin(), plain_errors.end());
+    return plain_errors[plain_errors.size() * 9 / 10];
+  }();
+  RecordProperty("robust_median_mm", std::to_string(median(robust_errors)));
+  RecordProperty("least_squares_median_mm", std::to_string(median(plain_errors)));
+  EXPECT_LT(median(robust_errors), 2.5);
+  EXPECT_LT(robust_p90, 0.6 * plain_p90)
+      << "robust p90 " << robust_p90 << " mm, plain " << plain_p90;
+}
+
+TEST(Fitter, FitsLeftHands) {
+  std::mt19937 rng(27);
+  FitOptions options;
+  options.side = Side::Left;
+  const Fitter fitter(model(), options);
+  for (const NamedHandshape& shape : testing::namedTestHandshapes()) {
+    const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng, Side::Left);
+    const HandFit fit = fitter.fit(testing::observe(truth, 0, rng));
+    ASSERT_EQ(fit.report.termination, FitTermination::Converged) << shape.name;
+    expectControlsRecovered(fit.controls, truth.controls, kRecoveryDeg, "left " + shape.name);
+    EXPECT_NEAR(fit.root.rotation.determinant(), 1.0, 1e-9);
+    EXPECT_LT((fit.root.rotation - truth.root.rotation).norm(), 1e-4) << shape.name;
+  }
+}
+
+TEST(Fitter, WarmStartsFollowASequence) {
+  // 30 frames: "5" closing into "s" while the hand turns and moves.
+  std::mt19937 rng(28);
+  const std::vector<NamedHandshape> shapes = testing::namedTestHandshapes();
+  auto find = [&](const std::string& n) {
+    return std::find_if(shapes.begin(), shapes.end(),
+                        [&](const NamedHandshape& s) { return s.name == n; })
+        ->controls;
+  };
+  const HandshapeControls from = find("5"), to = find("s");
+  const SyntheticHand start = testing::syntheticHand(model(), from, rng);
+  std::vector<SyntheticHand> truths;
+  std::vector<ObservedLandmarks> frames;
+  for (int i = 0; i < 30; ++i) {
+    const double u = i / 29.0;
+    SyntheticHand h = start;
+    for (int c = 0; c < kControlCount; ++c)
+      set(h.controls, static_cast<Control>(c),
+          (1 - u) * get(from, static_cast<Control>(c)) + u * get(to, static_cast<Control>(c)));
+    h.root.rotation =
+        start.root.rotation * Eigen::AngleAxisd(0.6 * u, Vec3::UnitZ()).toRotationMatrix();
+    h.root.translation += Vec3(100 * u, 0, -50 * u);
+    HandFit t;
+    t.controls = h.controls;
+    t.root = h.root;
+    t.scale = h.scale;
+    h.landmarks = t.landmarks(model(), Side::Right);
+    truths.push_back(h);
+    frames.push_back(testing::observe(h, 0, rng));
+  }
+  const Fitter fitter(model());
+  std::size_t progress_calls = 0;
+  const std::vector<HandFit> warm =
+      fitSequence(fitter, frames, [&](std::size_t done, std::size_t total) {
+        EXPECT_EQ(done, ++progress_calls);
+        EXPECT_EQ(total, frames.size());
+      });
+  ASSERT_EQ(warm.size(), frames.size());
+  EXPECT_EQ(progress_calls, frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    ASSERT_TRUE(warm[i].report.usable());
+    EXPECT_EQ(warm[i].report.warm_started, i > 0);
+    expectControlsRecovered(warm[i].controls, truths[i].controls, kRecoveryDeg,
+                            "frame " + std::to_string(i));
+  }
+}
+
+TEST(Fitter, BoneDirectionsIgnoreAMediaPipeLikeSkeleton) {
+  // MediaPipe's knuckles sit wider than the MCP centres and its phalanges have
+  // other proportions (docs/fitting.md). Distort joint-centre landmarks that
+  // way: MCPs 4 mm further from the middle finger, proximal bones 12% short,
+  // middle bones 10% long, distal 15% long. Bone directions are unchanged, so
+  // BoneDirections must still recover the joint angles; Positions cannot.
+  std::mt19937 rng(29);
+  FitOptions bones;
+  bones.residual = FitResidual::BoneDirections;
+  const Fitter by_bones(model(), bones), by_positions(model());
+  double bones_worst = 0, positions_worst = 0;
+  for (const NamedHandshape& shape : testing::namedTestHandshapes()) {
+    const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng);
+    std::array<Vec3, kLandmarkCount> d = truth.landmarks;
+    const Mat3& r = truth.root.rotation;
+    for (Finger f : kFingers) {
+      const std::size_t l0 = index(mcpLandmark(f));
+      const double side = f == Finger::Index ? 1.0 : (f == Finger::Middle ? 0.0 : -1.0);
+      std::array<Vec3, 4> bone_start = {truth.landmarks[l0], truth.landmarks[l0 + 1],
+                                        truth.landmarks[l0 + 2], truth.landmarks[l0 + 3]};
+      d[l0] = truth.landmarks[l0] + r * Vec3(0, 4.0 * side, 0);
+      const std::array<double, 3> stretch = {0.88, 1.10, 1.15};
+      for (std::size_t k = 1; k < 4; ++k)
+        d[l0 + k] = d[l0 + k - 1] + stretch[k - 1] * (bone_start[k] - bone_start[k - 1]);
+    }
+    const ObservedLandmarks obs = ObservedLandmarks::allPresent(d);
+    const HandFit a = by_bones.fit(obs), b = by_positions.fit(obs);
+    ASSERT_TRUE(a.report.usable() && b.report.usable()) << shape.name;
+    for (Finger f : kFingers) {
+      const FingerJoints ja = fingerJoints(model().limits(), a.controls.finger(f));
+      const FingerJoints jb = fingerJoints(model().limits(), b.controls.finger(f));
+      const FingerJoints jt = fingerJoints(model().limits(), truth.controls.finger(f));
+      for (auto [fit_value, worst] : {std::pair{&ja, &bones_worst}, {&jb, &positions_worst}})
+        for (double e :
+             {fit_value->mcp_bend - jt.mcp_bend, fit_value->pip - jt.pip, fit_value->dip - jt.dip})
+          *worst = std::max(*worst, std::abs(toDegrees(e)));
+    }
+  }
+  RecordProperty("bone_directions_worst_deg", std::to_string(bones_worst));
+  RecordProperty("positions_worst_deg", std::to_string(positions_worst));
+  EXPECT_LT(bones_worst, 3.0);
+  EXPECT_GT(positions_worst, 2 * bones_worst);
+}
+
+TEST(FitReport, FieldsDescribeTheFit) {
+  std::mt19937 rng(30);
+  const Fitter fitter(model());
+  const SyntheticHand truth =
+      testing::syntheticHand(model(), testing::namedTestHandshapes()[3].controls, rng);
+  const HandFit fit = fitter.fit(testing::observe(truth, kNoiseSigmaMm, rng));
+  const FitReport& r = fit.report;
+  EXPECT_EQ(r.termination, FitTermination::Converged);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_FALSE(r.warm_started);
+  EXPECT_GT(r.initial_cost, r.final_cost);
+  EXPECT_GT(r.final_cost, 0);
+  // Residuals are the distances between fitted and observed landmarks.
+  const std::array<Vec3, kLandmarkCount> fitted = fit.landmarks(model(), Side::Right);
+  const ObservedLandmarks obs = testing::observe(truth, 0, rng);
+  (void)obs;
+  for (std::size_t i = 0; i < kLandmarkCount; ++i) {
+    ASSERT_TRUE(r.residual_mm[i].has_value());
+    EXPECT_GE(*r.residual_mm[i], 0);
+  }
+  EXPECT_LE(r.medianResidualMm(), r.percentileResidualMm(0.95));
+  EXPECT_LE(r.percentileResidualMm(0.95), r.percentileResidualMm(1.0));
+  EXPECT_GT(r.rmsResidualMm(), 0);
+  const std::string brief = r.briefReport();
+  EXPECT_NE(brief.find("converged"), std::string::npos) << brief;
+  EXPECT_NE(brief.find("cold"), std::string::npos) << brief;
+  EXPECT_EQ(name(FitTermination::InsufficientLandmarks), "insufficient_landmarks");
+  (void)fitted;
+}
+
+TEST(FitReport, ResidualsAreDistancesToTheObservations) {
+  std::mt19937 rng(31);
+  const Fitter fitter(model());
+  const SyntheticHand truth =
+      testing::syntheticHand(model(), testing::namedTestHandshapes()[0].controls, rng);
+  const ObservedLandmarks obs = testing::observe(truth, kNoiseSigmaMm, rng);
+  const HandFit fit = fitter.fit(obs);
+  const std::array<Vec3, kLandmarkCount> fitted = fit.landmarks(model(), Side::Right);
+  for (std::size_t i = 0; i < kLandmarkCount; ++i)
+    EXPECT_NEAR(*fit.report.residual_mm[i], (fitted[i] - obs.positions_mm[i]).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace handshape

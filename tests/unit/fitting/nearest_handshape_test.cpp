@@ -1,0 +1,75 @@
+#include "handshape/fitting/nearest_handshape.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic.h"
+#include <random>
+
+namespace handshape {
+namespace {
+
+const HandModel& model() { return HandModel::standard(); }
+
+TEST(HandshapeDistance, IsZeroForEqualShapesSymmetricAndInMillimetres) {
+  const std::vector<NamedHandshape> shapes = testing::namedTestHandshapes();
+  for (const NamedHandshape& a : shapes) {
+    EXPECT_EQ(handshapeDistance(model(), a.controls, a.controls), 0.0);
+    for (const NamedHandshape& b : shapes)
+      EXPECT_DOUBLE_EQ(handshapeDistance(model(), a.controls, b.controls),
+                       handshapeDistance(model(), b.controls, a.controls));
+  }
+  // Only the index tip moves when the index hooks by a tiny amount: bending
+  // a straight index's DIP by δ moves its tip by distal_length·δ, i.e. the
+  // mean over 15 landmarks is that / 15 (PIP moves too: add its arc).
+  HandshapeControls bent;
+  bent.fingers[0].hook = 0.3;  // PIP 0.3°, DIP 0.2°
+  const FingerGeometry& g = model().finger(Finger::Index);
+  const double pip = toRadians(0.3), dip = toRadians(0.2);
+  const double dip_move = g.middle_length * pip;
+  const double tip_move = (g.middle_length + g.distal_length) * pip + g.distal_length * dip;
+  EXPECT_NEAR(handshapeDistance(model(), HandshapeControls{}, bent), (dip_move + tip_move) / 15.0,
+              1e-4);
+}
+
+TEST(HandshapeMatcher, FindsEachShapeAndItsPerturbations) {
+  const std::vector<NamedHandshape> shapes = testing::namedTestHandshapes();
+  const HandshapeMatcher matcher(model(), shapes);
+  EXPECT_EQ(matcher.size(), shapes.size());
+  std::mt19937 rng(41);
+  std::normal_distribution<double> jitter(0.0, 4.0);
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    const std::vector<HandshapeMatch> exact = matcher.nearest(shapes[i].controls, 3);
+    ASSERT_EQ(exact.size(), 3u);
+    EXPECT_EQ(exact[0].index, i);
+    EXPECT_EQ(exact[0].name, shapes[i].name);
+    EXPECT_EQ(exact[0].distance_mm, 0.0);
+    EXPECT_LE(exact[1].distance_mm, exact[2].distance_mm);
+    HandshapeControls near = shapes[i].controls;
+    for (int c = 0; c < kControlCount; ++c)
+      set(near, static_cast<Control>(c), get(near, static_cast<Control>(c)) + jitter(rng));
+    EXPECT_EQ(matcher.nearest(near)[0].name, shapes[i].name);
+  }
+  EXPECT_EQ(matcher.nearest(HandshapeControls{}, 100).size(), shapes.size());
+}
+
+TEST(ParseNamedHandshapes, AcceptsBothLayoutsAndNamesErrors) {
+  const std::string one = R"({"format": "handshape/1", "name": "x"})";
+  ASSERT_TRUE(parseNamedHandshapes("[" + one + "]").ok());
+  ASSERT_TRUE(parseNamedHandshapes(R"({"handshapes": [)" + one + "]}").ok());
+  const Result<std::vector<NamedHandshape>> dup = parseNamedHandshapes("[" + one + "," + one + "]");
+  ASSERT_FALSE(dup.ok());
+  EXPECT_NE(dup.error().find("[1]: duplicate name"), std::string::npos) << dup.error();
+  const Result<std::vector<NamedHandshape>> unnamed =
+      parseNamedHandshapes(R"([{"format": "handshape/1"}])");
+  ASSERT_FALSE(unnamed.ok());
+  EXPECT_NE(unnamed.error().find("[0]"), std::string::npos) << unnamed.error();
+  EXPECT_FALSE(parseNamedHandshapes("[]").ok());
+  EXPECT_FALSE(parseNamedHandshapes("{").ok());
+  const Result<std::vector<NamedHandshape>> bad =
+      parseNamedHandshapes(R"([{"format": "handshape/1", "name": "y", "index": {"bend": "x"}}])");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("index.bend"), std::string::npos) << bad.error();
+}
+
+}  // namespace
+}  // namespace handshape

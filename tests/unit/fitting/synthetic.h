@@ -1,0 +1,85 @@
+#pragma once
+// Synthetic landmark data for the fitter's tests and benchmarks: a handshape
+// posed on the model, scaled, rotated and moved at random, with optional
+// Gaussian noise. Seeded, so every run sees the same data.
+
+#include "handshape/controls/controls.h"
+#include "handshape/core/file_io.h"
+#include "handshape/fitting/fitter.h"
+#include "handshape/fitting/nearest_handshape.h"
+#include "handshape/kinematics/forward_kinematics.h"
+
+#include <array>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace handshape::testing {
+
+/// A ground-truth hand: controls, pose and size, and its landmarks.
+struct SyntheticHand {
+  HandshapeControls controls;
+  Transform root;
+  double scale = 1;
+  Side side = Side::Right;
+  std::array<Vec3, kLandmarkCount> landmarks;  ///< world, mm, noise-free
+};
+
+inline Mat3 randomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Quat q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+/// Random hand pose: any orientation, palm origin within ±300 mm, hand length
+/// uniform in [160, 215] mm (about the ANSUR II P5..P95 span of both sexes).
+inline SyntheticHand syntheticHand(const HandModel& model, const HandshapeControls& controls,
+                                   std::mt19937& rng, Side side = Side::Right) {
+  std::uniform_real_distribution<double> pos(-300.0, 300.0);
+  std::uniform_real_distribution<double> length(160.0, 215.0);
+  SyntheticHand h;
+  h.controls = controls;
+  h.root = {randomRotation(rng), Vec3(pos(rng), pos(rng), pos(rng))};
+  h.scale = length(rng) / model.handLength();
+  h.side = side;
+  HandFit truth;
+  truth.controls = controls;
+  truth.root = h.root;
+  truth.scale = h.scale;
+  h.landmarks = truth.landmarks(model, side);
+  return h;
+}
+
+/// Uniformly random controls within their ranges.
+inline HandshapeControls randomControls(const HandModel& model, std::mt19937& rng) {
+  HandshapeControls c;
+  for (int i = 0; i < kControlCount; ++i) {
+    const RangeDeg r = controlRange(model.limits(), static_cast<Control>(i));
+    set(c, static_cast<Control>(i), std::uniform_real_distribution<double>(r.min, r.max)(rng));
+  }
+  return c;
+}
+
+/// Observations of a hand with isotropic Gaussian noise of `sigma_mm` per axis.
+inline ObservedLandmarks observe(const SyntheticHand& h, double sigma_mm, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  ObservedLandmarks o = ObservedLandmarks::allPresent(h.landmarks);
+  if (sigma_mm > 0)
+    for (Vec3& p : o.positions_mm) p += sigma_mm * Vec3(n(rng), n(rng), n(rng));
+  return o;
+}
+
+/// The named test handshapes (tests/data/fitting/named_handshapes.json).
+inline std::vector<NamedHandshape> namedTestHandshapes() {
+  const char* root = std::getenv("HANDSHAPE_SOURCE_DIR");
+  const std::string path = std::string(root != nullptr ? root : HANDSHAPE_TEST_SOURCE_DIR) +
+                           "/tests/data/fitting/named_handshapes.json";
+  Result<std::string> text = readTextFile(path);
+  HANDSHAPE_ASSERT(text.ok(), "tests/data/fitting/named_handshapes.json must be readable");
+  Result<std::vector<NamedHandshape>> shapes = parseNamedHandshapes(text.value());
+  HANDSHAPE_ASSERT(shapes.ok(), "tests/data/fitting/named_handshapes.json must parse");
+  return std::move(shapes).value();
+}
+
+}  // namespace handshape::testing

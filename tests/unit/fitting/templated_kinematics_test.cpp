@@ -1,0 +1,74 @@
+// The fitter's templated kinematics must be the FK's maths: same landmarks to
+// 1e-9 mm for random controls, in range and out of range (both clamp).
+
+#include "handshape/fitting/templated_kinematics.h"
+
+#include "handshape/kinematics/forward_kinematics.h"
+
+#include <gtest/gtest.h>
+
+#include "support/tolerances.h"
+#include "synthetic.h"
+#include <random>
+
+namespace handshape {
+namespace {
+
+void expectChainsMatchFk(const HandModel& model, const HandshapeControls& c) {
+  HandPose pose;
+  poseFromControls(model, c, pose);
+  fitting::ChainLandmarks<double> chain;
+  const double thumb[4] = {c.thumb.spread, c.thumb.bend, c.thumb.mcp, c.thumb.ip};
+  fitting::thumbChainLandmarks(model.thumb(), model.limits(), thumb, chain);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LT((chain[k] - pose.landmarks[index(Landmark::ThumbCmc) + k]).norm(),
+              testing::kPositionCrossCheckMm)
+        << "thumb landmark " << k;
+  for (Finger f : kFingers) {
+    const FingerControls& fc = c.finger(f);
+    const double controls[3] = {fc.spread, fc.bend, fc.hook};
+    fitting::fingerChainLandmarks(model.finger(f), model.limits(), controls, chain);
+    for (std::size_t k = 0; k < 4; ++k)
+      EXPECT_LT((chain[k] - pose.landmarks[index(mcpLandmark(f)) + k]).norm(),
+                testing::kPositionCrossCheckMm)
+          << name(f) << " landmark " << k;
+  }
+}
+
+TEST(TemplatedKinematics, MatchesForwardKinematicsForRandomControls) {
+  std::mt19937 rng(7);
+  const HandModel& model = HandModel::standard();
+  for (int trial = 0; trial < 500; ++trial)
+    expectChainsMatchFk(model, testing::randomControls(model, rng));
+}
+
+TEST(TemplatedKinematics, MatchesForwardKinematicsOutOfRangeAndOnAnotherModel) {
+  std::mt19937 rng(8);
+  HandModelSettings settings;
+  settings.hand_length_mm = 172;
+  settings.hand_breadth_mm = 77;
+  const Result<HandModel> small = HandModel::create(settings);
+  ASSERT_TRUE(small.ok());
+  std::uniform_real_distribution<double> wild(-200.0, 300.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    HandshapeControls c;
+    for (int i = 0; i < kControlCount; ++i) set(c, static_cast<Control>(i), wild(rng));
+    expectChainsMatchFk(small.value(), c);
+  }
+}
+
+TEST(TemplatedKinematics, MatchesAtTheCorrelationKinks) {
+  // bend exactly 90 (MCP saturates), PIP from bend equal to hook, thumb
+  // spread at the twist onset (58) and bend at the twist ramp's end (20).
+  const HandModel& model = HandModel::standard();
+  HandshapeControls c;
+  c.thumb = {58.0, 20.0, 10.0, 10.0};
+  c.fingers[0] = {0.0, 90.0, 0.0};
+  c.fingers[1] = {-25.0, 150.0, 60.0};
+  c.fingers[2] = {30.0, 210.0, 120.0};
+  c.fingers[3] = {0.0, -15.0, 0.0};
+  expectChainsMatchFk(model, c);
+}
+
+}  // namespace
+}  // namespace handshape
