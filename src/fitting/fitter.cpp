@@ -128,6 +128,18 @@ int ObservedLandmarks::presentCount() const {
       std::count_if(weights.begin(), weights.end(), [](double w) { return w > 0; }));
 }
 
+std::string_view name(FitStart s) {
+  switch (s) {
+    case FitStart::Cold:
+      return "cold";
+    case FitStart::Warm:
+      return "warm";
+    case FitStart::ClosedFormInstead:
+      return "closed-form instead of warm";
+  }
+  return "unknown";
+}
+
 std::string_view name(FitTermination t) {
   switch (t) {
     case FitTermination::Converged:
@@ -203,9 +215,8 @@ std::string FitReport::briefReport() const {
   std::snprintf(
       buffer, sizeof buffer,
       "%.*s in %d iterations (%s), cost %.4g -> %.4g, residual median %.1f mm, max %.1f mm",
-      static_cast<int>(what.size()), what.data(), iterations,
-      cold_restarted ? "warm, restarted cold" : (warm_started ? "warm" : "cold"), initial_cost,
-      final_cost, medianResidualMm(), percentileResidualMm(1.0));
+      static_cast<int>(what.size()), what.data(), iterations, std::string(name(start)).c_str(),
+      initial_cost, final_cost, medianResidualMm(), percentileResidualMm(1.0));
   return buffer;
 }
 
@@ -219,12 +230,6 @@ std::array<Vec3, kLandmarkCount> HandFit::landmarks(const HandModel& model, Side
 
 // ---------------------------------------------------------------------------
 // Fitter
-
-Fitter::Fitter(const HandModel& model, const FitOptions& options)
-    : model_(model), options_(options) {
-  std::string why;
-  HANDSHAPE_ASSERT(options.isValid(&why), "Fitter: invalid FitOptions (check isValid first)");
-}
 
 namespace {
 
@@ -266,11 +271,32 @@ std::array<Vec3, kLandmarkCount> modelLandmarks(const HandModel& model,
 
 namespace {
 
+// Each finger's bend-plane normal (the y axis of R_x(radiation + spread) ·
+// R_z(q + twist(spread))) at every whole degree of the spread range.
+SpreadAxes makeSpreadAxes(const HandModel& model) {
+  SpreadAxes axes;
+  const JointLimits& limits = model.limits();
+  for (Finger finger : kFingers) {
+    const FingerGeometry& g = model.finger(finger);
+    for (double sp = limits.finger_mcp_spread.min; sp <= limits.finger_mcp_spread.max; sp += 1.0) {
+      FingerControls probe;
+      probe.spread = sp;
+      const FingerJoints j = fingerJoints(limits, probe);
+      axes[index(finger)].push_back(fitting::detail::rotationXZY(g.radiation + j.mcp_spread,
+                                                                 g.convergence_twist + j.mcp_twist,
+                                                                 0.0)
+                                        .col(1));
+    }
+  }
+  return axes;
+}
+
 // Each chain's controls read off the observed landmarks, given the palm's
 // pose (right-hand frame): the closed-form part of the cold start, and the
 // alternative start of the finger-branch check in solveFrame.
-HandshapeControls readControls(const HandModel& model, const Frame& f, const Mat3& rotation,
-                               const Vec3& translation, double scale) {
+HandshapeControls readControls(const HandModel& model, const SpreadAxes& spread_axes,
+                               const Frame& f, const Mat3& rotation, const Vec3& translation,
+                               double scale) {
   const JointLimits& limits = model.limits();
   const std::array<Vec3, kLandmarkCount> rest = modelLandmarks(model, HandshapeControls{});
   // Observed landmarks in the palm frame at the model's size.
@@ -332,22 +358,24 @@ HandshapeControls readControls(const HandModel& model, const Frame& f, const Mat
       return fitting::detail::rotationXZY(g.radiation + j.mcp_spread,
                                           g.convergence_twist + j.mcp_twist, 0.0);
     };
-    auto score = [&](double spread_deg) {
-      const Vec3 y = frameFor(spread_deg).col(1);
+    // Scores at the whole degrees of the range, from the precomputed axes.
+    const std::vector<Vec3>& axes = spread_axes[index(finger)];
+    auto score = [&](std::size_t i) {
+      const double spread_deg = limits.finger_mcp_spread.min + static_cast<double>(i);
       double sum = 1e-7 * spread_deg * spread_deg;
       for (int k = 0; k < bone_count; ++k)
-        sum += std::pow(y.dot(bones[static_cast<std::size_t>(k)]), 2);
+        sum += std::pow(axes[i].dot(bones[static_cast<std::size_t>(k)]), 2);
       return sum;
     };
-    const RangeDeg range = limits.finger_mcp_spread;
-    double best = range.min, best_score = score(range.min);
-    for (double sp = range.min + 1.0; sp <= range.max; sp += 1.0)
-      if (const double v = score(sp); v < best_score) best = sp, best_score = v;
-    if (best > range.min && best < range.max) {
-      const double lo = score(best - 1.0), hi = score(best + 1.0);
+    std::size_t best_i = 0;
+    double best_score = score(0);
+    for (std::size_t i = 1; i < axes.size(); ++i)
+      if (const double v = score(i); v < best_score) best_i = i, best_score = v;
+    double best = limits.finger_mcp_spread.min + static_cast<double>(best_i);
+    if (best_i > 0 && best_i + 1 < axes.size()) {
+      const double lo = score(best_i - 1), hi = score(best_i + 1);
       const double curvature = lo - 2.0 * best_score + hi;
-      if (curvature > 0)
-        best = std::clamp(best + 0.5 * (lo - hi) / curvature, best - 1.0, best + 1.0);
+      if (curvature > 0) best += std::clamp(0.5 * (lo - hi) / curvature, -1.0, 1.0);
     }
     fc.spread = best;
     const Mat3 r0 = frameFor(best);
@@ -373,6 +401,12 @@ HandshapeControls readControls(const HandModel& model, const Frame& f, const Mat
 
 }  // namespace
 
+Fitter::Fitter(const HandModel& model, const FitOptions& options)
+    : model_(model), options_(options), spread_axes_(makeSpreadAxes(model)) {
+  std::string why;
+  HANDSHAPE_ASSERT(options.isValid(&why), "Fitter: invalid FitOptions (check isValid first)");
+}
+
 HandFit Fitter::coldStart(const ObservedLandmarks& observed) const {
   // Closed-form start: (1) a similarity (Umeyama) from the model's palm
   // landmarks, which no control moves, to the observed ones; (2) in the palm
@@ -397,7 +431,7 @@ HandFit Fitter::coldStart(const ObservedLandmarks& observed) const {
                      options_.max_hand_length_mm / model_.handLength());
 
   HandFit start;
-  start.controls = readControls(model_, f, rotation, translation, scale);
+  start.controls = readControls(model_, spread_axes_, f, rotation, translation, scale);
   const bool left = options_.side == Side::Left;
   start.root = {left ? mirrorRotation(rotation) : rotation,
                 left ? mirrorX(translation) : translation};
@@ -409,22 +443,30 @@ namespace {
 
 // Builds the bounded problem for one frame and runs Levenberg-Marquardt from
 // `st`, leaving the solution in `st`.
-void runSolver(const HandModel& model, const FitOptions& options, const Frame& f, State& st,
-               ceres::Solver::Summary& summary) {
+// With `alternative`, starts from whichever of `st` and it has the lower
+// cost, and returns true if that was the alternative.
+bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f, State& st,
+               ceres::Solver::Summary& summary, const State* alternative = nullptr) {
   const JointLimits& limits = model.limits();
   const bool bones = options.residual == FitResidual::BoneDirections;
   const double huber = options.huber_scale_mm;
 
-  // Start strictly inside the bounds (a warm start may come from other options).
-  for (int i = 0; i < kControlCount; ++i) {
-    const auto c = static_cast<Control>(i);
-    double* block = i < 4 ? st.thumb : st.fingers[(i - 4) / 3];
-    double& v = block[i < 4 ? i : (i - 4) % 3];
-    v = controlRange(limits, c).clamp(v);
-  }
   const double s_min = options.min_hand_length_mm / model.handLength();
   const double s_max = options.max_hand_length_mm / model.handLength();
-  st.s[0] = std::clamp(st.s[0], s_min, s_max);
+  // Start inside the bounds (a warm start may come from other options).
+  auto clampState = [&](State& x) {
+    for (int i = 0; i < kControlCount; ++i) {
+      const auto c = static_cast<Control>(i);
+      double* block = i < 4 ? x.thumb : x.fingers[(i - 4) / 3];
+      double& v = block[i < 4 ? i : (i - 4) % 3];
+      v = controlRange(limits, c).clamp(v);
+    }
+    x.s[0] = std::clamp(x.s[0], s_min, s_max);
+    const double norm =
+        std::sqrt(x.q[0] * x.q[0] + x.q[1] * x.q[1] + x.q[2] * x.q[2] + x.q[3] * x.q[3]);
+    for (double& v : x.q) v /= norm;
+  };
+  clampState(st);
   ceres::Problem problem;
   problem.AddParameterBlock(st.q, 4, new ceres::QuaternionManifold);
   problem.AddParameterBlock(st.t, 3);
@@ -445,16 +487,15 @@ void runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   // Palm landmarks: positions.
   {
     const std::array<Vec3, kLandmarkCount> rest = modelLandmarks(model, HandshapeControls{});
-    auto* palm = new PalmResidual;
+    PalmResidual palm;
     for (std::size_t i = 0; i < kPalmLandmarks.size(); ++i) {
       const auto l = static_cast<std::size_t>(kPalmLandmarks[i]);
-      palm->model_mm[i] = rest[l];
-      palm->observed_mm[i] = f.w[l] > 0 ? f.obs[l] : Vec3::Zero();
-      palm->sqrt_weight[i] = std::sqrt(f.w[l]);
+      palm.model_mm[i] = rest[l];
+      palm.observed_mm[i] = f.w[l] > 0 ? f.obs[l] : Vec3::Zero();
+      palm.sqrt_weight[i] = std::sqrt(f.w[l]);
     }
-    palm->huber_scale = huber;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PalmResidual, 18, 4, 3, 1>(palm),
-                             nullptr, st.q, st.t, st.s);
+    palm.huber_scale = huber;
+    problem.AddResidualBlock(new fitting::PalmCost(palm), nullptr, st.q, st.t, st.s);
   }
 
   // Chains: positions, or bone directions at the model's bone lengths.
@@ -489,34 +530,52 @@ void runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       }
     }
     if (chain == 0) {
-      auto* r = new ChainResidual<true>;
-      r->thumb = &model.thumb();
-      r->limits = &limits;
-      r->bone_directions = bones;
-      r->target = target;
-      r->sqrt_weight = sqrt_weight;
-      r->huber_scale = huber;
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<ChainResidual<true>, 9, 4, 3, 1, 4>(r), nullptr, st.q,
-          st.t, st.s, st.thumb);
+      ChainResidual<true> r;
+      r.thumb = &model.thumb();
+      r.limits = &limits;
+      r.bone_directions = bones;
+      r.target = target;
+      r.sqrt_weight = sqrt_weight;
+      r.huber_scale = huber;
+      problem.AddResidualBlock(new fitting::ChainCost<true>(r), nullptr, st.q, st.t, st.s,
+                               st.thumb);
     } else {
-      auto* r = new ChainResidual<false>;
-      r->finger = &model.finger(kFingers[static_cast<std::size_t>(chain - 1)]);
-      r->limits = &limits;
-      r->bone_directions = bones;
-      r->target = target;
-      r->sqrt_weight = sqrt_weight;
-      r->huber_scale = huber;
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<ChainResidual<false>, 9, 4, 3, 1, 3>(r), nullptr, st.q,
-          st.t, st.s, st.chain(chain));
+      ChainResidual<false> r;
+      r.finger = &model.finger(kFingers[static_cast<std::size_t>(chain - 1)]);
+      r.limits = &limits;
+      r.bone_directions = bones;
+      r.target = target;
+      r.sqrt_weight = sqrt_weight;
+      r.huber_scale = huber;
+      problem.AddResidualBlock(new fitting::ChainCost<false>(r), nullptr, st.q, st.t, st.s,
+                               st.chain(chain));
     }
+  }
+
+  bool took_alternative = false;
+  if (alternative != nullptr) {
+    // The parameter blocks are st's arrays: evaluate at st, then at the
+    // alternative copied into them, and keep the cheaper.
+    double cost_st = 0, cost_alt = 0;
+    problem.Evaluate(ceres::Problem::EvaluateOptions{}, &cost_st, nullptr, nullptr, nullptr);
+    const State saved = st;
+    State alt = *alternative;
+    clampState(alt);
+    st = alt;
+    problem.Evaluate(ceres::Problem::EvaluateOptions{}, &cost_alt, nullptr, nullptr, nullptr);
+    took_alternative = cost_alt < cost_st;
+    if (!took_alternative) st = saved;
   }
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // 24 parameters: the dense normal equations are the cheapest exact solve.
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // With bounds, Ceres by default line-searches along the projected step,
+  // evaluating the Jacobian several times per iteration (3x the fit's cost
+  // here); projecting the step onto the bounds alone converges as well.
+  so.max_num_line_search_step_size_iterations = 0;
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
   so.parameter_tolerance = options.parameter_tolerance;
@@ -525,20 +584,29 @@ void runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ceres::Solve(so, &problem, &summary);
+  return took_alternative;
 }
 
 }  // namespace
 
-HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, bool warm) const {
+HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, FitStart how,
+                      const HandFit* alternative) const {
   const Frame f = rightHandFrame(observed, options_.side);
   const bool left = options_.side == Side::Left;
   const JointLimits& limits = model_.limits();
 
-  State st =
-      stateFrom(start.controls, left ? mirrorRotation(start.root.rotation) : start.root.rotation,
-                left ? mirrorX(start.root.translation) : start.root.translation, start.scale);
+  auto toState = [&](const HandFit& h) {
+    return stateFrom(h.controls, left ? mirrorRotation(h.root.rotation) : h.root.rotation,
+                     left ? mirrorX(h.root.translation) : h.root.translation, h.scale);
+  };
+  State st = toState(start);
   ceres::Solver::Summary summary;
-  runSolver(model_, options_, f, st, summary);
+  if (alternative != nullptr) {
+    const State alt = toState(*alternative);
+    if (runSolver(model_, options_, f, st, summary, &alt)) how = FitStart::ClosedFormInstead;
+  } else {
+    runSolver(model_, options_, f, st, summary);
+  }
   int iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
   // Finger branch check. Bend past 90 moves the PIP only once it exceeds the
@@ -550,7 +618,7 @@ HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, b
   if (summary.IsSolutionUsable()) {
     const Mat3 r = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).normalized().toRotationMatrix();
     const HandshapeControls read =
-        readControls(model_, f, r, Vec3(st.t[0], st.t[1], st.t[2]), st.s[0]);
+        readControls(model_, spread_axes_, f, r, Vec3(st.t[0], st.t[1], st.t[2]), st.s[0]);
     State alt = st;
     bool changed = false;
     for (std::size_t i = 0; i < 4; ++i) {
@@ -583,7 +651,7 @@ HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, b
   report.iterations = iterations;
   report.initial_cost = summary.initial_cost;
   report.final_cost = summary.final_cost;
-  report.warm_started = warm;
+  report.start = how;
   switch (summary.termination_type) {
     case ceres::CONVERGENCE:
     case ceres::USER_SUCCESS:
@@ -624,24 +692,28 @@ HandFit Fitter::fit(const ObservedLandmarks& observed, const HandFit* warm_start
     none.report.message = std::to_string(present) + " landmarks present (" + std::to_string(palm) +
                           " on the palm); need " + std::to_string(options_.min_landmarks) +
                           ", of which 3 on the palm";
-    none.report.warm_started = warm_start != nullptr;
+    none.report.start = warm_start != nullptr ? FitStart::Warm : FitStart::Cold;
     return none;
   }
   if (warm_start != nullptr && warm_start->report.usable()) {
-    HandFit warm = solve(observed, *warm_start, true);
-    if (options_.cold_restart_rms_mm <= 0 || !warm.report.usable() ||
-        warm.report.rmsResidualMm() <= options_.cold_restart_rms_mm)
-      return warm;
-    HandFit cold = solve(observed, coldStart(observed), false);
-    if (cold.report.usable() && cold.report.final_cost < warm.report.final_cost) {
-      cold.report.warm_started = true;
-      cold.report.cold_restarted = true;
-      cold.report.iterations += warm.report.iterations;
+    // Start from the previous frame's fit or from the closed-form guess,
+    // whichever explains this frame better: the guess is cheap, and a
+    // previous fit can sit on the wrong side of a correlation's kink (a bend
+    // hidden by the hook, §4) that the guess reads off directly.
+    const HandFit guess = coldStart(observed);
+    HandFit fit = solve(observed, *warm_start, FitStart::Warm, &guess);
+    if (options_.cold_restart_rms_mm <= 0 || !fit.report.usable() ||
+        fit.report.start != FitStart::Warm ||
+        fit.report.rmsResidualMm() <= options_.cold_restart_rms_mm)
+      return fit;
+    HandFit cold = solve(observed, guess, FitStart::ClosedFormInstead);
+    if (cold.report.usable() && cold.report.final_cost < fit.report.final_cost) {
+      cold.report.iterations += fit.report.iterations;
       return cold;
     }
-    return warm;
+    return fit;
   }
-  return solve(observed, coldStart(observed), false);
+  return solve(observed, coldStart(observed), FitStart::Cold);
 }
 
 std::vector<HandFit> fitSequence(const Fitter& fitter, std::span<const ObservedLandmarks> frames,

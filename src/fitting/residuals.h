@@ -27,6 +27,7 @@
 #include <array>
 #include <ceres/jet.h>
 #include <ceres/rotation.h>
+#include <ceres/sized_cost_function.h>
 #include <cmath>
 
 namespace handshape::fitting {
@@ -115,6 +116,190 @@ struct ChainResidual {
     }
     return true;
   }
+};
+
+// ---------------------------------------------------------------------------
+// The same residuals with hand-assembled Jacobians, which the fitter uses.
+//
+// Differentiating the functors above with 11- or 12-wide Jets costs most of a
+// fit's time, because every operation of the chain carries the rigid pose's
+// 8 derivatives. Here only the chain's landmarks are differentiated by Jets
+// (3 or 4 wide, its own controls), the quaternion's rotation by 4-wide Jets
+// once per block, and the rest is the chain rule written out:
+//   e      = R (s p) + t - o                  (positions)
+//   e      = s (R (p_k+1 - p_k) - target)      (bone directions)
+//   r      = sqrt(w) g(|e|²) e
+//   dr/dx  = sqrt(w) (g I + 2 g'(|e|²) e eᵀ) de/dx.
+// tests/unit/fitting/jacobian_test.cpp checks these Jacobians against the
+// functors' autodiff ones and against finite differences.
+
+/// R(q) (normalised) and dR/dq_i, i = w, x, y, z.
+struct RotationWithDerivatives {
+  Mat3 r;
+  std::array<Mat3, 4> d;
+};
+
+inline RotationWithDerivatives rotationWithDerivatives(const double* q) {
+  using J4 = ceres::Jet<double, 4>;
+  const J4 qj[4] = {J4(q[0], 0), J4(q[1], 1), J4(q[2], 2), J4(q[3], 3)};
+  const Mat3T<J4> rj = rotationFromQuaternion(qj);
+  RotationWithDerivatives out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      out.r(i, j) = rj(i, j).a;
+      for (std::size_t k = 0; k < 4; ++k) out.d[k](i, j) = rj(i, j).v[static_cast<int>(k)];
+    }
+  return out;
+}
+
+/// Applies weight and Huber factor to e and, if `jac` is given, to its
+/// Jacobian (3 × cols, row-major, `cols` columns) in place.
+inline void robustifyWithJacobian(Vec3& e, double* jac, int cols, double sqrt_weight,
+                                  double huber_scale) {
+  double g = 1.0, two_gprime = 0.0;
+  const double s = e.squaredNorm();
+  if (huber_scale > 0 && s > huber_scale * huber_scale) {
+    const double a = huber_scale, root = std::sqrt(s);
+    const double h = (2.0 * a * root - a * a) / s;  // g²
+    g = std::sqrt(h);
+    const double dh = -a / (s * root) + a * a / (s * s);  // d(g²)/ds
+    two_gprime = dh / g;                                  // 2 g'(s)
+  }
+  if (jac != nullptr) {
+    for (int c = 0; c < cols; ++c) {
+      const double de0 = jac[c], de1 = jac[cols + c], de2 = jac[2 * cols + c];
+      const double proj = two_gprime * (e[0] * de0 + e[1] * de1 + e[2] * de2);
+      jac[c] = sqrt_weight * (g * de0 + proj * e[0]);
+      jac[cols + c] = sqrt_weight * (g * de1 + proj * e[1]);
+      jac[2 * cols + c] = sqrt_weight * (g * de2 + proj * e[2]);
+    }
+  }
+  e *= sqrt_weight * g;
+}
+
+/// PalmResidual with hand-assembled Jacobians.
+class PalmCost : public ceres::SizedCostFunction<18, 4, 3, 1> {
+ public:
+  explicit PalmCost(const PalmResidual& data) : data_(data) {}
+
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    const double* q = params[0];
+    const Vec3 t(params[1][0], params[1][1], params[1][2]);
+    const double s = params[2][0];
+    const bool want = jacobians != nullptr;
+    const RotationWithDerivatives rot =
+        want ? rotationWithDerivatives(q) : RotationWithDerivatives{rotationFromQuaternion(q), {}};
+    for (int i = 0; i < PalmResidual::kCount; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Vec3& p = data_.model_mm[k];
+      const Vec3 rp = rot.r * p;
+      Vec3 e = s * rp + t - data_.observed_mm[k];
+      // One 3 × 8 row block: [q (4) | t (3) | s (1)].
+      double jac[3 * 8];
+      if (want) {
+        for (int c = 0; c < 4; ++c) {
+          const Vec3 dq = s * (rot.d[static_cast<std::size_t>(c)] * p);
+          for (int row = 0; row < 3; ++row) jac[row * 8 + c] = dq[row];
+        }
+        for (int row = 0; row < 3; ++row) {
+          for (int c = 0; c < 3; ++c) jac[row * 8 + 4 + c] = row == c ? 1.0 : 0.0;
+          jac[row * 8 + 7] = rp[row];
+        }
+      }
+      robustifyWithJacobian(e, want ? jac : nullptr, 8, data_.sqrt_weight[k], data_.huber_scale);
+      for (int row = 0; row < 3; ++row) residuals[3 * i + row] = e[row];
+      if (!want) continue;
+      for (int row = 0; row < 3; ++row) {
+        const int r = 3 * i + row;
+        if (jacobians[0] != nullptr)
+          for (int c = 0; c < 4; ++c) jacobians[0][r * 4 + c] = jac[row * 8 + c];
+        if (jacobians[1] != nullptr)
+          for (int c = 0; c < 3; ++c) jacobians[1][r * 3 + c] = jac[row * 8 + 4 + c];
+        if (jacobians[2] != nullptr) jacobians[2][r] = jac[row * 8 + 7];
+      }
+    }
+    return true;
+  }
+
+ private:
+  PalmResidual data_;
+};
+
+/// ChainResidual with hand-assembled Jacobians.
+template <bool kThumb>
+class ChainCost : public ceres::SizedCostFunction<9, 4, 3, 1, ChainResidual<kThumb>::kControls> {
+ public:
+  static constexpr int kN = ChainResidual<kThumb>::kControls;
+  explicit ChainCost(const ChainResidual<kThumb>& data) : data_(data) {}
+
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    using JN = ceres::Jet<double, kN>;
+    const double* q = params[0];
+    const Vec3 t(params[1][0], params[1][1], params[1][2]);
+    const double s = params[2][0];
+    const bool want = jacobians != nullptr;
+    std::array<JN, static_cast<std::size_t>(kN)> controls;
+    for (int i = 0; i < kN; ++i) controls[static_cast<std::size_t>(i)] = JN(params[3][i], i);
+    ChainLandmarks<JN> chain;
+    if constexpr (kThumb)
+      thumbChainLandmarks(*data_.thumb, *data_.limits, controls.data(), chain);
+    else
+      fingerChainLandmarks(*data_.finger, *data_.limits, controls.data(), chain);
+    const RotationWithDerivatives rot =
+        want ? rotationWithDerivatives(q) : RotationWithDerivatives{rotationFromQuaternion(q), {}};
+    constexpr int kCols = 8 + kN;  // [q (4) | t (3) | s (1) | controls (kN)]
+    for (int i = 0; i < 3; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      // p (the landmark, or the bone ending at it) and dp/dcontrols.
+      Vec3 p;
+      Eigen::Matrix<double, 3, kN> dp;
+      for (int row = 0; row < 3; ++row) {
+        const JN v =
+            data_.bone_directions ? JN(chain[k + 1][row] - chain[k][row]) : chain[k + 1][row];
+        p[row] = v.a;
+        for (int c = 0; c < kN; ++c) dp(row, c) = v.v[c];
+      }
+      const Vec3 rp = rot.r * p;
+      Vec3 e;
+      double jac[3 * static_cast<std::size_t>(kCols)];
+      if (data_.bone_directions)
+        e = s * (rp - data_.target[k]);
+      else
+        e = s * rp + t - data_.target[k];
+      if (want) {
+        for (int c = 0; c < 4; ++c) {
+          const Vec3 dq = s * (rot.d[static_cast<std::size_t>(c)] * p);
+          for (int row = 0; row < 3; ++row) jac[row * kCols + c] = dq[row];
+        }
+        const Vec3 ds = data_.bone_directions ? Vec3(rp - data_.target[k]) : rp;
+        const Eigen::Matrix<double, 3, kN> dc = s * (rot.r * dp);
+        for (int row = 0; row < 3; ++row) {
+          for (int c = 0; c < 3; ++c)
+            jac[row * kCols + 4 + c] = !data_.bone_directions && row == c ? 1.0 : 0.0;
+          jac[row * kCols + 7] = ds[row];
+          for (int c = 0; c < kN; ++c) jac[row * kCols + 8 + c] = dc(row, c);
+        }
+      }
+      robustifyWithJacobian(e, want ? jac : nullptr, kCols, data_.sqrt_weight[k],
+                            data_.huber_scale);
+      for (int row = 0; row < 3; ++row) residuals[3 * i + row] = e[row];
+      if (!want) continue;
+      for (int row = 0; row < 3; ++row) {
+        const int r = 3 * i + row;
+        if (jacobians[0] != nullptr)
+          for (int c = 0; c < 4; ++c) jacobians[0][r * 4 + c] = jac[row * kCols + c];
+        if (jacobians[1] != nullptr)
+          for (int c = 0; c < 3; ++c) jacobians[1][r * 3 + c] = jac[row * kCols + 4 + c];
+        if (jacobians[2] != nullptr) jacobians[2][r] = jac[row * kCols + 7];
+        if (jacobians[3] != nullptr)
+          for (int c = 0; c < kN; ++c) jacobians[3][r * kN + c] = jac[row * kCols + 8 + c];
+      }
+    }
+    return true;
+  }
+
+ private:
+  ChainResidual<kThumb> data_;
 };
 
 }  // namespace handshape::fitting

@@ -83,12 +83,16 @@ struct FitOptions {
   double min_hand_length_mm = 150.0;
   double max_hand_length_mm = 225.0;
 
-  /// Solver limits. A frame of 21 landmarks converges in 5-20 iterations
-  /// from a cold start and in 2-8 warm-started.
+  /// Solver limits. A frame of 21 landmarks converges in 3-30 iterations
+  /// (docs/fitting.md).
   int max_iterations = 100;
   /// Relative decrease of the cost below which the solver stops (Ceres
-  /// function_tolerance).
-  double function_tolerance = 1e-7;
+  /// function_tolerance). The last iterations before 1e-7 zigzag along the
+  /// correlations' kinks (PIP = max(bend - 90, hook)) and change the fitted
+  /// landmarks by less than 0.01 mm in the median (docs/fitting.md); 1e-4
+  /// stops before them. Noise-free data still converge fully: their cost
+  /// falls by large factors until the parameters settle.
+  double function_tolerance = 1e-4;
   /// Relative step size below which the solver stops (Ceres parameter_tolerance).
   double parameter_tolerance = 1e-8;
 
@@ -125,13 +129,25 @@ enum class FitTermination {
 };
 std::string_view name(FitTermination t);
 
+/// Where the solver started.
+enum class FitStart {
+  /// No usable previous fit: the closed-form guess (Fitter::fit).
+  Cold,
+  /// The previous frame's fit.
+  Warm,
+  /// A previous fit was given, but the closed-form guess explained the frame
+  /// better (a lower starting cost, or a warm fit whose RMS residual exceeded
+  /// FitOptions::cold_restart_rms_mm refitted from the guess at a lower cost).
+  ClosedFormInstead,
+};
+std::string_view name(FitStart s);
+
 /// What happened during one fit.
 struct FitReport {
   FitTermination termination = FitTermination::Failure;
-  std::string message;          ///< the solver's own words, or why no fit was tried
-  int iterations = 0;           ///< solver iterations (successful and not)
-  bool warm_started = false;    ///< started from a previous fit
-  bool cold_restarted = false;  ///< a warm start was rejected and the frame refitted cold
+  std::string message;              ///< the solver's own words, or why no fit was tried
+  int iterations = 0;               ///< solver iterations (successful and not)
+  FitStart start = FitStart::Cold;  ///< where the solver started
   /// Cost = ½ Σ weight × huber(residual²), mm², before and after. With the
   /// Huber loss this is not a sum of squares: compare it between fits of the
   /// same options only.
@@ -149,7 +165,8 @@ struct FitReport {
   double medianResidualMm() const;
   double percentileResidualMm(double p) const;
   double rmsResidualMm() const;
-  /// One line: "converged in 7 iterations, cost 812 -> 41.2, residual median 3.1 mm, max 8.0 mm".
+  /// One line: "converged in 7 iterations (warm), cost 812 -> 41.2, residual
+  /// median 3.1 mm, max 8.0 mm".
   std::string briefReport() const;
 };
 
@@ -170,6 +187,10 @@ struct HandFit {
   std::array<Vec3, kLandmarkCount> landmarks(const HandModel& model, Side side) const;
 };
 
+/// Per finger, its bend-plane normal at each whole degree of spread (an
+/// implementation detail of the closed-form guess).
+using SpreadAxes = std::array<std::vector<Vec3>, kFingerCount>;
+
 /// Fits landmarks with one model and one set of options. The model is
 /// copied; the Fitter is immutable and fit() may run on several threads.
 class Fitter {
@@ -177,22 +198,25 @@ class Fitter {
   /// Asserts options.isValid() (check user-given options first).
   explicit Fitter(const HandModel& model, const FitOptions& options = {});
 
-  /// Fits one frame. With a usable `warm_start` (a previous frame's fit) the
-  /// solver starts from it, and falls back to a cold start when the warm fit
-  /// explains the landmarks badly (FitOptions::cold_restart_rms_mm). Without
-  /// one it starts from a closed-form guess: a similarity alignment of the
-  /// palm landmarks, then each chain's angles read off its landmarks.
+  /// Fits one frame. Without a usable `warm_start` the solver starts from a
+  /// closed-form guess: a similarity alignment of the palm landmarks, then
+  /// each chain's angles read off its landmarks. With one (a previous
+  /// frame's fit) it starts from whichever of the two has the lower cost, and
+  /// refits from the guess when a warm fit explains the landmarks badly
+  /// (FitOptions::cold_restart_rms_mm). FitReport::start says which.
   HandFit fit(const ObservedLandmarks& observed, const HandFit* warm_start = nullptr) const;
 
   const HandModel& model() const { return model_; }
   const FitOptions& options() const { return options_; }
 
  private:
-  HandFit solve(const ObservedLandmarks& observed, const HandFit& start, bool warm) const;
+  HandFit solve(const ObservedLandmarks& observed, const HandFit& start, FitStart how,
+                const HandFit* alternative = nullptr) const;
   HandFit coldStart(const ObservedLandmarks& observed) const;
 
   HandModel model_;
   FitOptions options_;
+  SpreadAxes spread_axes_;  ///< for the closed-form guess (fitter.cpp)
 };
 
 /// Called after each frame of a sequence with (frames done, frame count).

@@ -301,7 +301,7 @@ TEST(Fitter, WarmStartsFollowASequence) {
   EXPECT_EQ(progress_calls, frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     ASSERT_TRUE(warm[i].report.usable());
-    EXPECT_EQ(warm[i].report.warm_started, i > 0);
+    EXPECT_EQ(warm[i].report.start == FitStart::Cold, i == 0);
     expectControlsRecovered(warm[i].controls, truths[i].controls, kRecoveryDeg,
                             "frame " + std::to_string(i));
   }
@@ -361,7 +361,7 @@ TEST(FitReport, FieldsDescribeTheFit) {
   EXPECT_EQ(r.termination, FitTermination::Converged);
   EXPECT_FALSE(r.message.empty());
   EXPECT_GT(r.iterations, 0);
-  EXPECT_FALSE(r.warm_started);
+  EXPECT_EQ(r.start, FitStart::Cold);
   EXPECT_GT(r.initial_cost, r.final_cost);
   EXPECT_GT(r.final_cost, 0);
   // Residuals are the distances between fitted and observed landmarks.

@@ -18,8 +18,39 @@
 namespace handshape {
 namespace {
 
+using fitting::ChainCost;
 using fitting::ChainResidual;
+using fitting::PalmCost;
 using fitting::PalmResidual;
+
+// The hand-assembled Jacobians (PalmCost, ChainCost: what the fitter uses)
+// must equal the functors' autodiff ones to rounding.
+constexpr double kAnalyticVsAutodiff = 1e-9;
+
+void expectSameEvaluation(const ceres::CostFunction& analytic, const ceres::CostFunction& autodiff,
+                          std::vector<double*> blocks) {
+  const int m = analytic.num_residuals();
+  ASSERT_EQ(m, autodiff.num_residuals());
+  const std::vector<int32_t>& sizes = analytic.parameter_block_sizes();
+  std::vector<std::vector<double>> ja(sizes.size()), jb(sizes.size());
+  std::vector<double*> pa, pb;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    ja[i].resize(static_cast<std::size_t>(m * sizes[i]));
+    jb[i].resize(static_cast<std::size_t>(m * sizes[i]));
+    pa.push_back(ja[i].data());
+    pb.push_back(jb[i].data());
+  }
+  std::vector<double> ra(static_cast<std::size_t>(m)), rb(static_cast<std::size_t>(m));
+  std::vector<const double*> params(blocks.begin(), blocks.end());
+  ASSERT_TRUE(analytic.Evaluate(params.data(), ra.data(), pa.data()));
+  ASSERT_TRUE(autodiff.Evaluate(params.data(), rb.data(), pb.data()));
+  for (std::size_t r = 0; r < ra.size(); ++r)
+    EXPECT_NEAR(ra[r], rb[r], kAnalyticVsAutodiff * (1 + std::abs(rb[r]))) << "residual " << r;
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    for (std::size_t k = 0; k < ja[i].size(); ++k)
+      EXPECT_NEAR(ja[i][k], jb[i][k], kAnalyticVsAutodiff * (1 + std::abs(jb[i][k])))
+          << "block " << i << " entry " << k;
+}
 
 // Autodiff and finite differences agree to ~1e-9 on large entries; small
 // entries of a row whose other terms are ~100 mm lose digits to cancellation
@@ -101,8 +132,11 @@ TEST(FitterJacobians, PalmBlockMatchesFiniteDifferences) {
       functor->sqrt_weight[i] = 0.5 + 0.1 * static_cast<double>(i);
     }
     functor->huber_scale = kHuberScaleMm;
+    const PalmCost analytic(*functor);
     ceres::AutoDiffCostFunction<PalmResidual, 18, 4, 3, 1> cost(functor);
     expectJacobiansMatch(cost, {p.q, p.t, p.s});
+    expectJacobiansMatch(analytic, {p.q, p.t, p.s});
+    expectSameEvaluation(analytic, cost, {p.q, p.t, p.s});
   }
 }
 
@@ -142,8 +176,11 @@ void checkChains(bool bone_directions, unsigned seed) {
                                  : p.observed[l];
         functor->sqrt_weight[k] = 1.0 - 0.2 * static_cast<double>(k);
       }
+      const ChainCost<kThumb> analytic(*functor);
       ceres::AutoDiffCostFunction<ChainResidual<kThumb>, 9, 4, 3, 1, kThumb ? 4 : 3> cost(functor);
       expectJacobiansMatch(cost, {p.q, p.t, p.s, controls});
+      expectJacobiansMatch(analytic, {p.q, p.t, p.s, controls});
+      expectSameEvaluation(analytic, cost, {p.q, p.t, p.s, controls});
     }
   }
 }

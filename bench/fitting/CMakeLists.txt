@@ -1,0 +1,7 @@
+# Per-frame fit time, cold and warm-started (docs/performance.md, "Fitting").
+add_executable(fitting_benchmark fitting_benchmark.cpp)
+target_link_libraries(fitting_benchmark PRIVATE handshape::handshape benchmark::benchmark)
+# Shares the synthetic hands of the fitter's tests.
+target_include_directories(fitting_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/fitting)
+target_compile_definitions(fitting_benchmark PRIVATE HANDSHAPE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+handshape_set_warnings(fitting_benchmark)

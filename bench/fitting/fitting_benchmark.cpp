@@ -1,0 +1,108 @@
+// Per-frame landmark fit time (docs/performance.md, "Fitting").
+//
+// Synthetic frames: the named test handshapes, posed at random, with
+// Gaussian noise of σ = 5 mm per axis (the accuracy setting).
+// - BM_FitCold: each frame fitted from the closed-form start.
+// - BM_FitWarm: a 120-frame sequence (one handshape morphing into the next
+//   while the hand turns and moves, 25 fps-like steps), each frame fitted
+//   from the previous frame's fit, as fitSequence does.
+// Run with --benchmark_repetitions=N to get the median over repetitions.
+
+#include <benchmark/benchmark.h>
+
+#include "synthetic.h"
+#include <random>
+#include <vector>
+
+namespace handshape {
+namespace {
+
+struct Frames {
+  std::vector<ObservedLandmarks> cold;
+  std::vector<ObservedLandmarks> sequence;
+  std::vector<HandFit> previous;  // fit of sequence[i - 1], the warm start of frame i
+};
+
+const Frames& frames(FitResidual residual) {
+  static const auto make = [](FitResidual r) {
+    Frames f;
+    const HandModel& model = HandModel::standard();
+    std::mt19937 rng(101);
+    const std::vector<NamedHandshape> shapes = testing::namedTestHandshapes();
+    for (int k = 0; k < 4; ++k)
+      for (const NamedHandshape& s : shapes)
+        f.cold.push_back(
+            testing::observe(testing::syntheticHand(model, s.controls, rng), 5.0, rng));
+    testing::SyntheticHand h = testing::syntheticHand(model, shapes[0].controls, rng);
+    const int per_shape = 8;
+    for (std::size_t s = 0; s + 1 < shapes.size() && f.sequence.size() < 120; ++s)
+      for (int i = 0; i < per_shape; ++i) {
+        const double u = i / static_cast<double>(per_shape);
+        HandFit pose;
+        for (int c = 0; c < kControlCount; ++c) {
+          const auto id = static_cast<Control>(c);
+          set(pose.controls, id,
+              (1 - u) * get(shapes[s].controls, id) + u * get(shapes[s + 1].controls, id));
+        }
+        h.root.rotation =
+            h.root.rotation *
+            Eigen::AngleAxisd(0.02, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
+        h.root.translation += Vec3(1.5, -1.0, 0.5);
+        pose.root = h.root;
+        pose.scale = h.scale;
+        h.landmarks = pose.landmarks(model, Side::Right);
+        f.sequence.push_back(testing::observe(h, 5.0, rng));
+      }
+    FitOptions options;
+    options.residual = r;
+    const std::vector<HandFit> fits = fitSequence(Fitter(model, options), f.sequence);
+    f.previous.push_back(fits.front());
+    for (std::size_t i = 0; i + 1 < fits.size(); ++i) f.previous.push_back(fits[i]);
+    return f;
+  };
+  static const Frames positions = make(FitResidual::Positions);
+  static const Frames bones = make(FitResidual::BoneDirections);
+  return residual == FitResidual::Positions ? positions : bones;
+}
+
+FitResidual residualOf(const benchmark::State& state) {
+  return state.range(0) == 0 ? FitResidual::Positions : FitResidual::BoneDirections;
+}
+
+void BM_FitCold(benchmark::State& state) {
+  FitOptions options;
+  options.residual = residualOf(state);
+  const Fitter fitter(HandModel::standard(), options);
+  const Frames& f = frames(options.residual);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    HandFit fit = fitter.fit(f.cold[i]);
+    benchmark::DoNotOptimize(fit);
+    i = (i + 1) % f.cold.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(options.residual == FitResidual::Positions ? "positions" : "bone_directions");
+}
+
+void BM_FitWarm(benchmark::State& state) {
+  FitOptions options;
+  options.residual = residualOf(state);
+  const Fitter fitter(HandModel::standard(), options);
+  const Frames& f = frames(options.residual);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    HandFit fit = fitter.fit(f.sequence[i], &f.previous[i]);
+    benchmark::DoNotOptimize(fit);
+    i = i + 1 < f.sequence.size() ? i + 1 : 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(options.residual == FitResidual::Positions ? "positions" : "bone_directions");
+}
+
+BENCHMARK(BM_FitCold)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FitWarm)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace handshape
+
+BENCHMARK_MAIN();
