@@ -8,6 +8,12 @@ add_library(handshape
   kinematics/landmarks_batch.cpp
   formats/handshape_json.cpp
   formats/pose_json.cpp
+  formats/json_text.cpp
+  formats/landmarks.cpp
+  formats/handshape_sequence.cpp
+  formats/bvh.cpp
+  formats/gltf.cpp
+  mesh/bone_box_mesh.cpp
   fitting/fitter.cpp
   fitting/nearest_handshape.cpp
 )
@@ -20,3 +26,7 @@ target_link_libraries(handshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_jso
 # Ceres (Debian libceres-dev) is the fitter's solver; no public header includes it.
 target_link_libraries(handshape PRIVATE Ceres::ceres)
 handshape_set_warnings(handshape)
+
+# glTF export (tinygltf; found in the top-level CMakeLists.txt).
+target_include_directories(handshape SYSTEM PRIVATE ${HANDSHAPE_STB_INCLUDE_DIR})
+target_link_libraries(handshape PRIVATE TinyGLTF::TinyGLTF)
