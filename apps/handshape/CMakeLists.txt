@@ -1,4 +1,4 @@
-add_executable(handshape_cli main.cpp commands.cpp export_commands.cpp)
+add_executable(handshape_cli main.cpp commands.cpp export_commands.cpp fit_commands.cpp)
 set_target_properties(handshape_cli PROPERTIES OUTPUT_NAME handshape)
 target_link_libraries(handshape_cli PRIVATE handshape::handshape CLI11::CLI11)
 handshape_set_warnings(handshape_cli)

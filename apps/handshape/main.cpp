@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "export_commands.h"
+#include "fit_commands.h"
 #include <map>
 #include <string>
 
@@ -56,7 +57,39 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("export", "give either a handshape (FILE or NAME) or --sequence");
   });
 
+  // fit (fit_commands.h): landmarks -> controls, pose and size per frame.
+  cli::FitSettings fit;
+  std::string fit_hand, fit_residual;
+  CLI::App* fit_cmd = app.add_subcommand(
+      "fit", "Fit the controls, pose and size to hand landmarks (one frame or a sequence)");
+  fit_cmd
+      ->add_option("landmarks", fit.input,
+                   "landmark JSON (MediaPipe, tfjs arrays, handshape-landmarks/1), or -")
+      ->required();
+  fit_cmd->add_option("-o,--output", fit.output, "write the fit here (default: standard output)");
+  fit_cmd->add_option("--hand", fit_hand, "the hand the landmarks show (default: inferred)")
+      ->check(CLI::IsMember({"left", "right"}));
+  fit_cmd
+      ->add_option("--residual", fit_residual,
+                   "compare positions, or bones by direction (default: bones for MediaPipe)")
+      ->check(CLI::IsMember({"positions", "bones"}));
+  fit_cmd->add_option("--shapes", fit.shapes, "named handshapes to rank each frame against");
+  fit_cmd->add_option("--nearest", fit.nearest_count, "candidates listed per frame")
+      ->default_val(3)
+      ->check(CLI::Range(1, 100));
+  fit_cmd->add_flag("--compact", fit.output_format.compact, "write one-line JSON");
+
   CLI11_PARSE(app, argc, argv);
+
+  if (*fit_cmd) {
+    if (!fit_hand.empty()) fit.side = fit_hand == "left" ? Side::Left : Side::Right;
+    if (!fit_residual.empty())
+      fit.residual =
+          fit_residual == "positions" ? FitResidual::Positions : FitResidual::BoneDirections;
+    // fit.shapes: connect the handshape library's entries as the default here
+    // when it merges.
+    return cli::runFit(fit);
+  }
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;

@@ -172,6 +172,9 @@ bool FitOptions::isValid(std::string* why) const {
     return fail("parameter_tolerance must be positive");
   if (min_landmarks < 3 || min_landmarks > kLandmarkCount)
     return fail("min_landmarks must be between 3 and 21");
+  if (!(std::isfinite(proximal_bone_weight) && proximal_bone_weight >= 0 &&
+        proximal_bone_weight <= 1))
+    return fail("proximal_bone_weight must be in [0, 1]");
   if (!(std::isfinite(cold_restart_rms_mm) && cold_restart_rms_mm >= 0))
     return fail("cold_restart_rms_mm must be >= 0 (0 disables cold restarts)");
   return true;
@@ -525,7 +528,9 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
           std::min(f.w[static_cast<std::size_t>(l)], f.w[static_cast<std::size_t>(l - 1)]);
       const Vec3 bone = w > 0 ? Vec3(f.at(l) - f.at(l - 1)) : Vec3::Zero();
       if (w > 0 && bone.norm() > 1e-6) {
-        sqrt_weight[i] = std::sqrt(w);
+        // The first bone of a chain (finger MCP→PIP, thumb CMC→MCP) weighs
+        // FitOptions::proximal_bone_weight (MediaPipe's knuckle landmark).
+        sqrt_weight[i] = std::sqrt(w * (k == 0 ? options.proximal_bone_weight : 1.0));
         target[i] = bone.normalized() * lengths[i];
       }
     }
@@ -714,6 +719,32 @@ HandFit Fitter::fit(const ObservedLandmarks& observed, const HandFit* warm_start
     return fit;
   }
   return solve(observed, coldStart(observed), FitStart::Cold);
+}
+
+FitOptions FitOptions::mediaPipe() {
+  FitOptions o;
+  o.residual = FitResidual::BoneDirections;
+  o.proximal_bone_weight = 0.1;
+  return o;
+}
+
+Side inferSide(const HandModel& model, FitOptions options,
+               std::span<const ObservedLandmarks> frames, int sample_frames) {
+  std::vector<std::size_t> usable;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames[i].presentCount() >= options.min_landmarks) usable.push_back(i);
+  if (usable.empty() || sample_frames < 1) return Side::Right;
+  const std::size_t n = std::min(usable.size(), static_cast<std::size_t>(sample_frames));
+  double cost[2] = {0, 0};
+  for (const Side side : {Side::Right, Side::Left}) {
+    options.side = side;
+    const Fitter fitter(model, options);
+    for (std::size_t k = 0; k < n; ++k) {
+      const HandFit fit = fitter.fit(frames[usable[k * usable.size() / n]]);
+      cost[side == Side::Right ? 0 : 1] += fit.report.usable() ? fit.report.final_cost : 1e12;
+    }
+  }
+  return cost[1] < cost[0] ? Side::Left : Side::Right;
 }
 
 std::vector<HandFit> fitSequence(const Fitter& fitter, std::span<const ObservedLandmarks> frames,

@@ -11,3 +11,11 @@ target_compile_definitions(export_cli_test PRIVATE
   HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>"
   HANDSHAPE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
 add_dependencies(export_cli_test handshape_cli)
+
+# `handshape fit` (apps/handshape/fit_commands.cpp).
+handshape_add_test(fit_cli_test fit_cli_test.cpp)
+target_compile_definitions(fit_cli_test PRIVATE
+  HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>"
+  HANDSHAPE_SOURCE="${PROJECT_SOURCE_DIR}"
+  HANDSHAPE_EXTERNAL_DIR="${HANDSHAPE_EXTERNAL_DIR}")  # set in tests/unit/formats
+add_dependencies(fit_cli_test handshape_cli)

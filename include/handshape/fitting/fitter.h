@@ -107,6 +107,19 @@ struct FitOptions {
   /// 0 disables the check.
   double cold_restart_rms_mm = 12.0;
 
+  /// BoneDirections only: the weight of each chain's first bone (finger
+  /// MCP→PIP, thumb CMC→MCP) relative to the others. MediaPipe places its
+  /// finger MCP landmark so that the proximal bone looks less flexed than it
+  /// is and puts the difference at the PIP (tfjs-asl-hand README); with the
+  /// correlations (PIP = hook, DIP = 2/3 hook), the middle and distal bones'
+  /// directions determine the MCP bend on their own, so the proximal bone
+  /// can be trusted less. 1 = like every other bone. docs/fitting.md.
+  double proximal_bone_weight = 1.0;
+
+  /// The options for MediaPipe landmarks (docs/fitting.md, "Landmark
+  /// conventions"): BoneDirections, proximal_bone_weight 0.1.
+  static FitOptions mediaPipe();
+
   /// True if every setting is usable; otherwise false with the reason in *why
   /// (if not null).
   [[nodiscard]] bool isValid(std::string* why) const;
@@ -218,6 +231,15 @@ class Fitter {
   FitOptions options_;
   SpreadAxes spread_axes_;  ///< for the closed-form guess (fitter.cpp)
 };
+
+/// Which hand a sequence shows, when the file does not say: fits up to
+/// `sample_frames` frames spread over the sequence (those with enough
+/// landmarks) as a right and as a left hand, with `options` otherwise, and
+/// returns the side with the lower total cost. A mirror image cannot be
+/// posed by a rotation, so the wrong side costs far more (docs/fitting.md).
+/// Right if no frame can be fitted.
+Side inferSide(const HandModel& model, FitOptions options,
+               std::span<const ObservedLandmarks> frames, int sample_frames = 15);
 
 /// Called after each frame of a sequence with (frames done, frame count).
 using FitProgress = std::function<void(std::size_t, std::size_t)>;

@@ -96,6 +96,10 @@ TEST(FitOptions, DefaultsAreValidAndBadValuesAreNamed) {
   o.min_landmarks = 2;
   rejects(o, "min_landmarks");
   o = {};
+  o.proximal_bone_weight = 1.5;
+  rejects(o, "proximal_bone_weight");
+  EXPECT_TRUE(FitOptions::mediaPipe().isValid(&why)) << why;
+  o = {};
   o.cold_restart_rms_mm = -3;
   rejects(o, "cold_restart_rms_mm");
   EXPECT_FALSE(o.isValid(nullptr));  // null `why` is allowed

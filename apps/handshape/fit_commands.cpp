@@ -1,0 +1,189 @@
+#include "fit_commands.h"
+
+#include "handshape/core/file_io.h"
+#include "handshape/fitting/nearest_handshape.h"
+#include "handshape/formats/handshape_json.h"
+#include "handshape/formats/landmarks.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <unistd.h>
+#include <vector>
+
+namespace handshape::cli {
+namespace {
+
+std::string displayName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+// Landmark frames in mm with weights: a present point weighs its confidence.
+std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence) {
+  const double to_mm = sequence.units == LandmarkUnits::WorldMetres ? 1000.0 : 1.0;
+  std::vector<ObservedLandmarks> out;
+  out.reserve(sequence.frames.size());
+  for (const LandmarkFrame& f : sequence.frames) {
+    ObservedLandmarks o;
+    for (std::size_t i = 0; i < kLandmarkCount; ++i) {
+      o.weights[i] = f.present[i] ? std::clamp(f.confidence[i], 0.0, 1.0) : 0.0;
+      o.positions_mm[i] = f.present[i] ? Vec3(to_mm * f.points[i]) : Vec3::Zero();
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+std::string_view residualName(FitResidual r) {
+  return r == FitResidual::Positions ? "positions" : "bone_directions";
+}
+
+nlohmann::json number(double v, double scale = 1000.0) {
+  return std::round(v * scale) / scale;  // keep the JSON readable: 0.001 units
+}
+
+nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel& model, Side side,
+                         const HandshapeMatcher* matcher, int nearest_count) {
+  nlohmann::json j;
+  j["frame"] = index;
+  const FitReport& r = fit.report;
+  nlohmann::json report;
+  report["termination"] = std::string(name(r.termination));
+  report["message"] = r.message;
+  report["iterations"] = r.iterations;
+  report["start"] = std::string(name(r.start));
+  report["initial_cost"] = number(r.initial_cost);
+  report["final_cost"] = number(r.final_cost);
+  nlohmann::json residuals = nlohmann::json::array();
+  for (const std::optional<double>& d : r.residual_mm)
+    residuals.push_back(d ? nlohmann::json(number(*d)) : nlohmann::json(nullptr));
+  report["residual_mm"] = residuals;
+  report["residual_median_mm"] = number(r.medianResidualMm());
+  report["residual_p95_mm"] = number(r.percentileResidualMm(0.95));
+  j["report"] = report;
+  if (!r.usable()) return j;  // no pose to give
+  j["handshape"] = toJson(Handshape{"", side, fit.controls});
+  const QuaternionWxyz q = quaternionWxyz(fit.root.rotation);
+  j["root"] = {
+      {"rotation_wxyz", {number(q.w, 1e6), number(q.x, 1e6), number(q.y, 1e6), number(q.z, 1e6)}},
+      {"translation_mm",
+       {number(fit.root.translation.x()), number(fit.root.translation.y()),
+        number(fit.root.translation.z())}}};
+  j["hand_length_mm"] = number(fit.handLengthMm(model));
+  if (matcher != nullptr) {
+    nlohmann::json nearest = nlohmann::json::array();
+    for (const HandshapeMatch& m :
+         matcher->nearest(fit.controls, static_cast<std::size_t>(nearest_count)))
+      nearest.push_back({{"name", m.name}, {"distance_mm", number(m.distance_mm)}});
+    j["nearest"] = nearest;
+  }
+  return j;
+}
+
+double percentileOf(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+void drawProgress(std::size_t done, std::size_t total) {
+  constexpr int kWidth = 40;
+  const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  std::fprintf(stderr, "\rfitting [%s] %zu/%zu", bar.c_str(), done, total);
+  if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int runFit(const FitSettings& settings) {
+  Result<LandmarkSequence> read = readLandmarksFile(settings.input);
+  if (!read) {
+    std::cerr << "Error loading " << displayName(settings.input) << ": " << read.error() << '\n';
+    return kExitBadInput;
+  }
+  const LandmarkSequence& sequence = read.value();
+  if (!isMetric(sequence.units)) {
+    std::cerr << "Error loading " << displayName(settings.input) << ": landmarks are in "
+              << name(sequence.units)
+              << "; fitting needs metric landmarks (MediaPipe world landmarks in metres, or "
+                 "model millimetres)\n";
+    return kExitBadInput;
+  }
+  std::vector<NamedHandshape> shapes;
+  if (!settings.shapes.empty()) {
+    Result<std::string> text = readTextFile(settings.shapes);
+    Result<std::vector<NamedHandshape>> parsed =
+        text ? parseNamedHandshapes(text.value())
+             : Result<std::vector<NamedHandshape>>(Error{text.error()});
+    if (!parsed) {
+      std::cerr << "Error loading " << settings.shapes << ": " << parsed.error() << '\n';
+      return kExitBadInput;
+    }
+    shapes = std::move(parsed).value();
+  }
+
+  const HandModel& model = HandModel::standard();
+  const std::vector<ObservedLandmarks> frames = observations(sequence);
+  // The model's own millimetres are joint centres; everything else a reader
+  // gives is MediaPipe's skeleton (docs/fitting.md, "Landmark conventions").
+  FitOptions options =
+      sequence.units == LandmarkUnits::ModelMillimetres ? FitOptions{} : FitOptions::mediaPipe();
+  if (settings.residual) options.residual = *settings.residual;
+  const bool inferred = !settings.side.has_value();
+  options.side = settings.side ? *settings.side : inferSide(model, options, frames);
+  const Fitter fitter(model, options);
+
+  const bool show_progress =
+      isatty(fileno(stderr)) != 0 && frames.size() >= settings.progress_min_frames;
+  const std::vector<HandFit> fits =
+      fitSequence(fitter, frames, show_progress ? FitProgress(drawProgress) : FitProgress{});
+
+  const HandshapeMatcher matcher(model, shapes);
+  nlohmann::json out;
+  out["format"] = "handshape-fit/1";
+  out["input"] = settings.input;
+  out["units"] = std::string(name(sequence.units));
+  out["hand"] = std::string(name(options.side));
+  out["hand_from"] = settings.side ? "flag" : "inferred";
+  if (sequence.handedness) out["file_handedness"] = std::string(name(*sequence.handedness));
+  out["residual"] = std::string(residualName(options.residual));
+  out["hand_model_length_mm"] = model.handLength();
+  nlohmann::json list = nlohmann::json::array();
+  std::vector<double> medians, p95s;
+  std::size_t fitted = 0;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    list.push_back(frameJson(i, fits[i], model, options.side, shapes.empty() ? nullptr : &matcher,
+                             settings.nearest_count));
+    if (!fits[i].report.usable()) continue;
+    ++fitted;
+    medians.push_back(fits[i].report.medianResidualMm());
+    p95s.push_back(fits[i].report.percentileResidualMm(0.95));
+  }
+  out["summary"] = {{"frames", fits.size()},
+                    {"fitted", fitted},
+                    {"median_of_frame_median_residual_mm", number(percentileOf(medians, 0.5))},
+                    {"median_of_frame_p95_residual_mm", number(percentileOf(p95s, 0.5))},
+                    {"p95_of_frame_p95_residual_mm", number(percentileOf(p95s, 0.95))}};
+  out["frames"] = list;
+
+  const std::string text = settings.output_format.compact ? out.dump() : out.dump(2);
+  if (settings.output.empty()) {
+    std::cout << text << '\n';
+  } else if (Status s = writeFileAtomic(settings.output, text + "\n"); !s) {
+    std::cerr << "Error writing " << settings.output << ": " << s.error() << '\n';
+    return kExitBadInput;
+  }
+  std::cerr << "fitted " << fitted << " of " << fits.size() << " frames as a " << name(options.side)
+            << " hand" << (inferred ? " (inferred)" : "") << "; per-frame residual: median "
+            << percentileOf(medians, 0.5) << " mm, p95 " << percentileOf(p95s, 0.5)
+            << " mm (medians over frames)\n";
+  return kExitOk;
+}
+
+}  // namespace handshape::cli

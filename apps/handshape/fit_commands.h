@@ -1,0 +1,36 @@
+#pragma once
+// `handshape fit LANDMARKS.json [-o OUT]`: fit the model's controls, pose and
+// size to tracked hand landmarks, one frame or a sequence (docs/cli.md,
+// docs/fitting.md). main.cpp parses the flags into FitSettings.
+
+#include "handshape/fitting/fitter.h"
+
+#include "commands.h"
+#include <optional>
+#include <string>
+
+namespace handshape::cli {
+
+struct FitSettings {
+  std::string input = "-";   ///< landmark JSON (formats/landmarks.h), or "-"
+  std::string output;        ///< empty: standard output; else written atomically
+  std::optional<Side> side;  ///< unset: the file's handedness, else inferred (inferSide)
+  /// Unset: FitOptions::mediaPipe() (bone directions) for MediaPipe-style
+  /// input, FitOptions{} (positions) when the file is in the model's own
+  /// millimetres.
+  std::optional<FitResidual> residual;
+  /// Named handshapes (a JSON array of handshape/1, or {"handshapes": [...]})
+  /// to rank each frame against. Empty: no nearest handshape.
+  std::string shapes;
+  int nearest_count = 3;  ///< candidates listed per frame
+  /// Progress bar on standard error: only when it is a terminal and the input
+  /// has at least this many frames.
+  std::size_t progress_min_frames = 50;
+  OutputSettings output_format;
+};
+
+/// Exit codes: kExitOk, kExitBadInput (unreadable or non-metric landmarks, a
+/// bad shapes file, an unwritable output).
+int runFit(const FitSettings& settings);
+
+}  // namespace handshape::cli

@@ -1,0 +1,109 @@
+// `handshape fit`: landmarks written by `handshape export` come back as the
+// handshape that made them; bad input is refused; the real recording in
+// shared/external/tfjs-asl-hand fits frame by frame (docs/fitting-real.md).
+#include "handshape/core/file_io.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/run_command.h"
+#include <filesystem>
+#include <string>
+
+namespace handshape {
+namespace {
+
+using testing::runCommand;
+using testing::shellQuote;
+
+const std::string kCli = HANDSHAPE_CLI;
+const std::string kSource = HANDSHAPE_SOURCE;
+const std::string kShapes = kSource + "/tests/data/fitting/named_handshapes.json";
+const std::string kRealData =
+    std::string(HANDSHAPE_EXTERNAL_DIR) + "/tfjs-asl-hand/asl_hand_3d.full.json";
+
+class FitCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ =
+        std::filesystem::temp_directory_path() /
+        ("handshape_fit_cli_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  nlohmann::json readJson(const std::string& name) const {
+    Result<std::string> r = readTextFile(path(name));
+    return r.ok() ? nlohmann::json::parse(r.value(), nullptr, false) : nlohmann::json();
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(FitCli, ExportedLandmarksFitBackToTheirHandshape) {
+  const auto exported =
+      runCommand(kCli + " export " + shellQuote(kSource + "/samples/letter_d.json") +
+                 " --format landmarks -o " + shellQuote(path("d.json")));
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  const auto fit = runCommand(kCli + " fit " + shellQuote(path("d.json")) + " --shapes " +
+                              shellQuote(kShapes) + " -o " + shellQuote(path("fit.json")));
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  EXPECT_TRUE(fit.out.empty()) << "with -o nothing goes to standard output";
+  const nlohmann::json out = readJson("fit.json");
+  ASSERT_TRUE(out.is_object());
+  EXPECT_EQ(out["format"], "handshape-fit/1");
+  EXPECT_EQ(out["hand"], "right");
+  ASSERT_EQ(out["frames"].size(), 1u);
+  const nlohmann::json& frame = out["frames"][0];
+  EXPECT_EQ(frame["report"]["termination"], "converged");
+  EXPECT_EQ(frame["report"]["residual_mm"].size(), 21u);
+  EXPECT_LT(frame["report"]["residual_p95_mm"].get<double>(), 0.5);
+  EXPECT_EQ(frame["handshape"]["format"], "handshape/1");
+  // The sample is the test set's "d": the nearest, at (almost) no distance.
+  EXPECT_EQ(frame["nearest"][0]["name"], "d");
+  EXPECT_LT(frame["nearest"][0]["distance_mm"].get<double>(), 0.5);
+  EXPECT_EQ(frame["nearest"].size(), 3u);
+}
+
+TEST_F(FitCli, RefusesMissingFilesImageCoordinatesAndBadShapes) {
+  const auto missing = runCommand(kCli + " fit " + shellQuote(path("nope.json")));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("Error loading"), std::string::npos) << missing.err;
+  // Pixel coordinates have no metric scale.
+  std::string pixels = "[";
+  for (int i = 0; i < 21; ++i)
+    pixels += std::string(i ? "," : "") + "[300, " + std::to_string(400 + i) + ", 0]";
+  pixels += "]";
+  ASSERT_TRUE(writeFileAtomic(path("px.json"), pixels).ok());
+  const auto px = runCommand(kCli + " fit " + shellQuote(path("px.json")));
+  EXPECT_EQ(px.exit_code, 1);
+  EXPECT_NE(px.err.find("metric"), std::string::npos) << px.err;
+  ASSERT_TRUE(writeFileAtomic(path("shapes.json"), "[]").ok());
+  const auto shapes = runCommand(kCli + " fit " + shellQuote(path("px.json")) + " --shapes " +
+                                 shellQuote(path("shapes.json")));
+  EXPECT_EQ(shapes.exit_code, 1);
+}
+
+TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLetterI) {
+  ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
+  const auto fit =
+      runCommand(kCli + " fit " + shellQuote(kRealData) + " --shapes " + shellQuote(kShapes) +
+                 " --compact -o " + shellQuote(path("real.json")));
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  const nlohmann::json out = readJson("real.json");
+  ASSERT_TRUE(out.is_object());
+  EXPECT_EQ(out["hand"], "right");  // inferred: a left hand's fit costs several times more
+  EXPECT_EQ(out["summary"]["frames"], 325);
+  EXPECT_EQ(out["summary"]["fitted"], 325);
+  // README: roughly frames 55-80 show I. H (15-50) and D (130-165) do not come
+  // out as the test set's h and d (docs/fitting-real.md says why), so only I
+  // is asserted.
+  int i_frames = 0;
+  for (int f = 55; f <= 80; ++f)
+    if (out["frames"][static_cast<std::size_t>(f)]["nearest"][0]["name"] == "i") ++i_frames;
+  EXPECT_GE(i_frames, 23) << "of 26 frames";
+  RecordProperty("i_frames_of_26", i_frames);
+}
+
+}  // namespace
+}  // namespace handshape
