@@ -3,5 +3,6 @@ add_executable(fitting_benchmark fitting_benchmark.cpp)
 target_link_libraries(fitting_benchmark PRIVATE handshape::handshape benchmark::benchmark)
 # Shares the synthetic hands of the fitter's tests.
 target_include_directories(fitting_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/fitting)
-target_compile_definitions(fitting_benchmark PRIVATE HANDSHAPE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(fitting_benchmark PRIVATE HANDSHAPE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HANDSHAPE_EXTERNAL_DIR="${HANDSHAPE_EXTERNAL_DIR}")  # the real recording; set in tests/unit/formats
 handshape_set_warnings(fitting_benchmark)

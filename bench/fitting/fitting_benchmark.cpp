@@ -8,6 +8,8 @@
 //   from the previous frame's fit, as fitSequence does.
 // Run with --benchmark_repetitions=N to get the median over repetitions.
 
+#include "handshape/formats/landmarks.h"
+
 #include <benchmark/benchmark.h>
 
 #include "synthetic.h"
@@ -99,7 +101,53 @@ void BM_FitWarm(benchmark::State& state) {
   state.SetLabel(options.residual == FitResidual::Positions ? "positions" : "bone_directions");
 }
 
+// The real recording (shared/external/tfjs-asl-hand, 325 frames at 25 fps)
+// with FitOptions::mediaPipe(), as `handshape fit` runs it.
+struct RealFrames {
+  std::vector<ObservedLandmarks> frames;
+  std::vector<HandFit> previous;
+};
+
+const RealFrames& realFrames() {
+  static const RealFrames real = [] {
+    RealFrames r;
+    const std::string path =
+        std::string(HANDSHAPE_EXTERNAL_DIR) + "/tfjs-asl-hand/asl_hand_3d.full.json";
+    Result<LandmarkSequence> seq = readLandmarksFile(path);
+    HANDSHAPE_ASSERT(seq.ok(), "the benchmark needs shared/external/tfjs-asl-hand");
+    for (const LandmarkFrame& f : seq.value().frames) {
+      ObservedLandmarks o;
+      for (std::size_t i = 0; i < kLandmarkCount; ++i) {
+        o.positions_mm[i] = 1000.0 * f.points[i];
+        o.weights[i] = f.present[i] ? 1.0 : 0.0;
+      }
+      r.frames.push_back(o);
+    }
+    const std::vector<HandFit> fits =
+        fitSequence(Fitter(HandModel::standard(), FitOptions::mediaPipe()), r.frames);
+    r.previous.push_back(fits.front());
+    for (std::size_t i = 0; i + 1 < fits.size(); ++i) r.previous.push_back(fits[i]);
+    return r;
+  }();
+  return real;
+}
+
+void BM_FitRecording(benchmark::State& state) {
+  const bool warm = state.range(0) == 1;
+  const Fitter fitter(HandModel::standard(), FitOptions::mediaPipe());
+  const RealFrames& r = realFrames();
+  std::size_t i = 1;
+  for (auto _ : state) {
+    HandFit fit = fitter.fit(r.frames[i], warm ? &r.previous[i] : nullptr);
+    benchmark::DoNotOptimize(fit);
+    i = i + 1 < r.frames.size() ? i + 1 : 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(warm ? "recording, warm" : "recording, cold");
+}
+
 BENCHMARK(BM_FitCold)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FitRecording)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FitWarm)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -709,7 +709,7 @@ HandFit Fitter::fit(const ObservedLandmarks& observed, const HandFit* warm_start
     HandFit fit = solve(observed, *warm_start, FitStart::Warm, &guess);
     if (options_.cold_restart_rms_mm <= 0 || !fit.report.usable() ||
         fit.report.start != FitStart::Warm ||
-        fit.report.rmsResidualMm() <= options_.cold_restart_rms_mm)
+        std::sqrt(2.0 * fit.report.final_cost / present) <= options_.cold_restart_rms_mm)
       return fit;
     HandFit cold = solve(observed, guess, FitStart::ClosedFormInstead);
     if (cold.report.usable() && cold.report.final_cost < fit.report.final_cost) {

@@ -102,9 +102,10 @@ struct FitOptions {
   int min_landmarks = 6;
 
   /// Sequences: when a warm-started frame ends with an RMS residual above
-  /// this (mm), it is refitted from a cold start and the better fit kept (a
-  /// fast movement can leave the previous frame's pose in another basin).
-  /// 0 disables the check.
+  /// this (mm; of what the fit compares, sqrt(2 × final cost / landmarks
+  /// present), so bone directions in bone mode), it is refitted from the
+  /// closed-form guess and the better fit kept (a fast movement can leave
+  /// the previous frame's pose in another basin). 0 disables the check.
   double cold_restart_rms_mm = 12.0;
 
   /// BoneDirections only: the weight of each chain's first bone (finger
