@@ -64,8 +64,8 @@ Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text) 
   return out;
 }
 
-double handshapeDistance(const HandModel& model, const HandshapeControls& a,
-                         const HandshapeControls& b) {
+double meanMovingLandmarkDistance(const HandModel& model, const HandshapeControls& a,
+                                  const HandshapeControls& b) {
   return meanDistance(movingLandmarks(model, a), movingLandmarks(model, b));
 }
 

@@ -35,7 +35,7 @@ struct NamedHandshape {
 struct HandshapeMatch {
   std::size_t index = 0;  ///< into the candidate list
   std::string name;
-  double distance_mm = 0;  ///< handshapeDistance to the query
+  double distance_mm = 0;  ///< meanMovingLandmarkDistance to the query
 };
 
 /// Reads a list of named handshapes: either a JSON array of "handshape/1"
@@ -45,10 +45,10 @@ Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text);
 
 /// The distance above between two handshapes, mm (symmetric, 0 for equal
 /// controls, controls clamped to their ranges as when posed).
-double handshapeDistance(const HandModel& model, const HandshapeControls& a,
-                         const HandshapeControls& b);
+double meanMovingLandmarkDistance(const HandModel& model, const HandshapeControls& a,
+                                  const HandshapeControls& b);
 
-/// Ranks a fixed list of candidates by handshapeDistance. The candidates'
+/// Ranks a fixed list of candidates by meanMovingLandmarkDistance. The candidates'
 /// landmarks are computed once, at construction.
 class HandshapeMatcher {
  public:

@@ -13,10 +13,10 @@ const HandModel& model() { return HandModel::standard(); }
 TEST(HandshapeDistance, IsZeroForEqualShapesSymmetricAndInMillimetres) {
   const std::vector<NamedHandshape> shapes = testing::namedTestHandshapes();
   for (const NamedHandshape& a : shapes) {
-    EXPECT_EQ(handshapeDistance(model(), a.controls, a.controls), 0.0);
+    EXPECT_EQ(meanMovingLandmarkDistance(model(), a.controls, a.controls), 0.0);
     for (const NamedHandshape& b : shapes)
-      EXPECT_DOUBLE_EQ(handshapeDistance(model(), a.controls, b.controls),
-                       handshapeDistance(model(), b.controls, a.controls));
+      EXPECT_DOUBLE_EQ(meanMovingLandmarkDistance(model(), a.controls, b.controls),
+                       meanMovingLandmarkDistance(model(), b.controls, a.controls));
   }
   // Only the index tip moves when the index hooks by a tiny amount: bending
   // a straight index's DIP by δ moves its tip by distal_length·δ, i.e. the
@@ -27,8 +27,8 @@ TEST(HandshapeDistance, IsZeroForEqualShapesSymmetricAndInMillimetres) {
   const double pip = toRadians(0.3), dip = toRadians(0.2);
   const double dip_move = g.middle_length * pip;
   const double tip_move = (g.middle_length + g.distal_length) * pip + g.distal_length * dip;
-  EXPECT_NEAR(handshapeDistance(model(), HandshapeControls{}, bent), (dip_move + tip_move) / 15.0,
-              1e-4);
+  EXPECT_NEAR(meanMovingLandmarkDistance(model(), HandshapeControls{}, bent),
+              (dip_move + tip_move) / 15.0, 1e-4);
 }
 
 TEST(HandshapeMatcher, FindsEachShapeAndItsPerturbations) {
