@@ -111,10 +111,17 @@ void expectJacobiansMatch(const ceres::CostFunction& cost, std::vector<double*> 
   numeric.ridders_relative_initial_step_size = 1e-6;
   ceres::GradientChecker checker(
       &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
-  ceres::GradientChecker::ProbeResults results;
   std::vector<const double*> params(blocks.begin(), blocks.end());
-  EXPECT_TRUE(checker.Probe(params.data(), kJacobianRelativePrecision, &results))
-      << results.error_log;
+  // Probe's results hold Eigen matrices allocated inside libceres. Under
+  // AddressSanitizer Eigen stops trusting malloc's alignment (Memory.h:
+  // !defined(__SANITIZE_ADDRESS__)) and frees them with its own aligned
+  // free, which does not match libceres' plain malloc. So probe without
+  // results, and fetch the log only to explain a failure.
+  if (!checker.Probe(params.data(), kJacobianRelativePrecision, nullptr)) {
+    ceres::GradientChecker::ProbeResults results;
+    checker.Probe(params.data(), kJacobianRelativePrecision, &results);
+    ADD_FAILURE() << results.error_log;
+  }
 }
 
 TEST(FitterJacobians, PalmBlockMatchesFiniteDifferences) {
