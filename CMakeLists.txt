@@ -22,6 +22,8 @@ find_package(Ceres 2.1 REQUIRED)  # the handshape library's contact solver
 # <stb_image.h> from libstb-dev's /usr/include/stb.
 find_package(TinyGLTF REQUIRED)
 find_path(HANDSHAPE_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+# The landmark fitter's solver (src/fitting): Debian's libceres-dev.
+find_package(Ceres 2.1 REQUIRED)
 
 add_subdirectory(src)
 

@@ -20,3 +20,4 @@ target_link_libraries(library_benchmark PRIVATE handshape::handshape handshape::
                                                 benchmark::benchmark)
 handshape_set_warnings(library_benchmark)
 add_subdirectory(render)  # skinning and rendering benchmarks (bench/render)
+add_subdirectory(fitting)  # per-frame fit time (bench/fitting)

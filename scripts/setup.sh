@@ -12,6 +12,7 @@ debian_packages=(
   libceres-dev                      # bounded least squares for the handshape contact solver
   libtinygltf-dev libstb-dev        # glTF export (tinygltf, Debian build with the implementation)
   libgtest-dev libgmock-dev libbenchmark-dev
+  libceres-dev                      # the landmark fitter's solver (src/fitting)
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
   libgl-dev                         # find_package(mujoco) requires OpenGL (FindOpenGL)
   # Hand mesh, offscreen rendering and charts (docs/rendering.md)

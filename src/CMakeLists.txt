@@ -43,6 +43,14 @@ target_link_libraries(handshape PRIVATE meshoptimizer::meshoptimizer)
 # The skinning loops are vectorised with `omp simd` (no OpenMP runtime) and
 # need sqrt/div without errno to vectorise.
 set_source_files_properties(skinning/skinning.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
+
+# The landmark fitter (Ceres, Debian libceres-dev) is its own target like the
+# contact solver, so the core library and the WebAssembly build need no Ceres.
+# No public header includes Ceres.
+add_library(handshape_fitting fitting/fitter.cpp fitting/nearest_handshape.cpp)
+add_library(handshape::fitting ALIAS handshape_fitting)
+target_link_libraries(handshape_fitting PUBLIC handshape::handshape PRIVATE Ceres::ceres)
+handshape_set_warnings(handshape_fitting)
 handshape_set_warnings(handshape)
 
 # The built-in handshape library: data/handshapes/*.json embedded as text

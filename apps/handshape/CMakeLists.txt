@@ -1,6 +1,7 @@
 add_executable(handshape_cli main.cpp commands.cpp library_commands.cpp export_commands.cpp
-                             render_commands.cpp)
+                             render_commands.cpp fit_commands.cpp)
 set_target_properties(handshape_cli PROPERTIES OUTPUT_NAME handshape)
 target_link_libraries(handshape_cli PRIVATE handshape::handshape handshape::contact_solver
-                                            handshape::render CLI11::CLI11)
+                                            handshape::render handshape::fitting
+                                            CLI11::CLI11)
 handshape_set_warnings(handshape_cli)

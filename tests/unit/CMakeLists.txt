@@ -15,3 +15,4 @@ add_subdirectory(formats)  # landmarks, sequences, BVH, glTF (tests/unit/formats
 add_subdirectory(mesh)
 add_subdirectory(skinning)
 add_subdirectory(render)
+add_subdirectory(fitting)
