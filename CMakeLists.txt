@@ -16,6 +16,7 @@ include(Warnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(SQLite3 REQUIRED)  # the lexicon
 
 add_subdirectory(src)
 

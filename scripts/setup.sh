@@ -9,6 +9,7 @@ preset="${1:-release}"
 debian_packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libsqlite3-dev                    # the lexicon (studio)
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
 )

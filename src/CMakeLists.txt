@@ -16,3 +16,16 @@ target_include_directories(handshape PUBLIC
 target_compile_features(handshape PUBLIC cxx_std_20)
 target_link_libraries(handshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 handshape_set_warnings(handshape)
+
+# The lexicon (SQLite): its own target so the model library, and its
+# WebAssembly build, stay free of the database.
+add_library(handshape_lexicon
+  lexicon/handshape_metric.cpp
+  lexicon/lexicon.cpp
+  lexicon/lexicon_exchange.cpp
+  lexicon/migrations.cpp
+  lexicon/sqlite_util.cpp
+)
+add_library(handshape::lexicon ALIAS handshape_lexicon)
+target_link_libraries(handshape_lexicon PUBLIC handshape::handshape PRIVATE SQLite::SQLite3)
+handshape_set_warnings(handshape_lexicon)

@@ -4,3 +4,6 @@ handshape_add_test(controls_test controls/controls_test.cpp)
 handshape_add_test(kinematics_test kinematics/forward_kinematics_test.cpp
                    kinematics/properties_test.cpp)
 handshape_add_test(formats_test formats/handshape_json_test.cpp formats/pose_json_test.cpp)
+handshape_add_test(lexicon_test lexicon/lexicon_test.cpp lexicon/lexicon_concurrency_test.cpp
+                   lexicon/lexicon_exchange_test.cpp LIBS handshape::lexicon SQLite::SQLite3)
+target_include_directories(lexicon_test PRIVATE ${PROJECT_SOURCE_DIR}/src/lexicon)

@@ -1,0 +1,71 @@
+#pragma once
+// Import and export of a whole lexicon (docs/studio.md, "Import and export").
+//
+// JSON, "handshape-lexicon/1": every sign with its whole history, each
+// handshape as a "handshape/1" object:
+//
+//   {"format": "handshape-lexicon/1",
+//    "signs": [{"id": 1, "revisions": [{"revision": 1, "created_at": "...",
+//               "transcriber": "...", "gloss": "MOTHER", "notes": "",
+//               "deleted": false, "restored_from": null,
+//               "dominant": {"format": "handshape/1", ...},
+//               "non_dominant": null, "end": null}, ...]}, ...]}
+//
+// CSV (RFC 4180: comma-separated, fields with commas, quotes or line breaks
+// quoted, quotes doubled, CRLF or LF): one row per revision, for spreadsheets,
+// every control in its own column (the header is kLexiconCsvColumns()).
+//
+// Parsing checks everything before anything is written and reports every
+// problem it finds (up to kMaxImportProblems), each naming where it is
+// ("line 7, dominant.index.bend: expected a number, got 'abc'"). The signs are
+// then written by Lexicon::importAll in one transaction.
+
+#include "handshape/core/result.h"
+#include "handshape/lexicon/lexicon.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace handshape {
+
+inline constexpr std::string_view kLexiconFormat = "handshape-lexicon/1";
+inline constexpr int kMaxImportProblems = 50;
+
+/// The export's signs as JSON / CSV text.
+nlohmann::json lexiconToJson(const std::vector<SignHistory>& signs);
+std::string lexiconToCsv(const std::vector<SignHistory>& signs);
+/// One revision as JSON (the element of "revisions" above, plus "sign").
+nlohmann::json revisionToJson(const Revision& revision);
+
+/// A parse that failed: every problem found, one per entry.
+struct ImportProblems {
+  std::vector<std::string> problems;
+  std::string summary() const;  ///< "N problem(s): first; second; ..."
+};
+
+/// Parses an export. On failure `problems` (if given) lists every problem and
+/// the error is their summary.
+Result<std::vector<SignHistory>> parseLexiconJson(std::string_view text,
+                                                  ImportProblems* problems = nullptr);
+Result<std::vector<SignHistory>> parseLexiconCsv(std::string_view text,
+                                                 ImportProblems* problems = nullptr);
+
+/// The CSV header, in order: sign, revision, created_at, transcriber, gloss,
+/// notes, deleted, restored_from, then for each of dominant, non_dominant and
+/// end: <hand>.hand, <hand>.name and the 16 controls (<hand>.thumb.spread ...).
+const std::vector<std::string>& lexiconCsvColumns();
+
+/// RFC 4180 reader: the rows of `text` with the 1-based line each row starts
+/// on. Errors (an unterminated quote, text after a closing quote) name the line.
+struct CsvRow {
+  int line = 0;
+  std::vector<std::string> fields;
+};
+Result<std::vector<CsvRow>> parseCsv(std::string_view text);
+/// One field, quoted when it needs to be.
+std::string csvField(std::string_view value);
+
+}  // namespace handshape

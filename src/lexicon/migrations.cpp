@@ -1,0 +1,103 @@
+#include "migrations.h"
+
+#include "handshape/lexicon/lexicon.h"
+
+#include "sqlite_util.h"
+#include <array>
+#include <string>
+
+namespace handshape::lexicon_detail {
+namespace {
+
+// Never edit a migration once it has shipped: files in the field are at its
+// version. Add a new one instead.
+constexpr std::array<const char*, 2> kMigrations = {
+    // 1: signs and their append-only revisions.
+    R"sql(
+CREATE TABLE signs (
+  id         INTEGER PRIMARY KEY,
+  created_at TEXT NOT NULL
+);
+CREATE TABLE revisions (
+  id           INTEGER PRIMARY KEY,
+  sign_id      INTEGER NOT NULL REFERENCES signs(id),
+  number       INTEGER NOT NULL CHECK (number >= 1),
+  created_at   TEXT NOT NULL,
+  transcriber  TEXT NOT NULL DEFAULT '',
+  gloss        TEXT NOT NULL,
+  notes        TEXT NOT NULL DEFAULT '',
+  deleted      INTEGER NOT NULL DEFAULT 0 CHECK (deleted IN (0, 1)),
+  dominant     TEXT NOT NULL,
+  non_dominant TEXT,
+  end_shape    TEXT,
+  UNIQUE (sign_id, number)
+);
+CREATE TRIGGER revisions_append_only_update BEFORE UPDATE ON revisions
+BEGIN SELECT RAISE(ABORT, 'revisions are append-only'); END;
+CREATE TRIGGER revisions_append_only_delete BEFORE DELETE ON revisions
+BEGIN SELECT RAISE(ABORT, 'revisions are append-only'); END;
+CREATE TRIGGER signs_no_delete BEFORE DELETE ON signs
+BEGIN SELECT RAISE(ABORT, 'signs are never deleted; append a deleted revision'); END;
+)sql",
+    // 2: restore links, a folded gloss for case-insensitive search (SQLite's
+    // own lower() folds ASCII only), and a view of the current revisions.
+    R"sql(
+ALTER TABLE revisions ADD COLUMN restored_from INTEGER;
+ALTER TABLE revisions ADD COLUMN gloss_key TEXT;
+DROP TRIGGER revisions_append_only_update;
+UPDATE revisions SET gloss_key = handshape_fold(gloss);
+CREATE TRIGGER revisions_append_only_update BEFORE UPDATE ON revisions
+BEGIN SELECT RAISE(ABORT, 'revisions are append-only'); END;
+CREATE INDEX revisions_gloss_key ON revisions (gloss_key);
+CREATE VIEW current_revisions AS
+  SELECT r.* FROM revisions r
+  WHERE r.number = (SELECT MAX(number) FROM revisions WHERE sign_id = r.sign_id);
+)sql",
+};
+
+void foldFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
+  if (argc != 1 || sqlite3_value_type(argv[0]) == SQLITE_NULL) {
+    sqlite3_result_null(context);
+    return;
+  }
+  const unsigned char* p = sqlite3_value_text(argv[0]);
+  const int n = sqlite3_value_bytes(argv[0]);
+  const std::string folded =
+      foldGloss(std::string_view(reinterpret_cast<const char*>(p), static_cast<std::size_t>(n)));
+  sqlite3_result_text64(context, folded.data(), folded.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
+}
+
+}  // namespace
+
+int latestSchemaVersion() { return static_cast<int>(kMigrations.size()); }
+
+void registerFunctions(sqlite3* db) {
+  sqlite3_create_function(db, "handshape_fold", 1, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr,
+                          foldFunction, nullptr, nullptr);
+}
+
+int userVersion(sqlite3* db) {
+  Statement s(db, "PRAGMA user_version");
+  if (!s.prepared() || s.step() != SQLITE_ROW) return -1;
+  return static_cast<int>(s.integer(0));
+}
+
+Status migrate(sqlite3* db, int target) {
+  HANDSHAPE_ASSERT(target >= 0 && target <= latestSchemaVersion(), "unknown schema version");
+  const int from = userVersion(db);
+  if (from < 0) return Error{std::string("cannot read the schema version: ") + sqlite3_errmsg(db)};
+  for (int version = from + 1; version <= target; ++version) {
+    std::string error;
+    if (exec(db, "BEGIN IMMEDIATE", &error) != SQLITE_OK)
+      return Error{"migration " + std::to_string(version) + ": " + error};
+    const std::string bump = "PRAGMA user_version = " + std::to_string(version);
+    if (exec(db, kMigrations[static_cast<std::size_t>(version - 1)], &error) != SQLITE_OK ||
+        exec(db, bump.c_str(), &error) != SQLITE_OK || exec(db, "COMMIT", &error) != SQLITE_OK) {
+      exec(db, "ROLLBACK");
+      return Error{"migration " + std::to_string(version) + ": " + error};
+    }
+  }
+  return Ok{};
+}
+
+}  // namespace handshape::lexicon_detail
