@@ -5,6 +5,8 @@ option(HANDSHAPE_WERROR "Treat compiler warnings as errors" ON)
 option(HANDSHAPE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(HANDSHAPE_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(HANDSHAPE_BUILD_APPS "Build the handshape command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(HANDSHAPE_BUILD_STUDIO "Build the transcription studio (HTTP server + page)" ${PROJECT_IS_TOP_LEVEL})
+option(HANDSHAPE_BUILD_WASM "Build the studio's WebAssembly model (needs emscripten)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -17,15 +17,10 @@ target_compile_features(handshape PUBLIC cxx_std_20)
 target_link_libraries(handshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 handshape_set_warnings(handshape)
 
-# The lexicon (SQLite): its own target so the model library, and its
-# WebAssembly build, stay free of the database.
-add_library(handshape_lexicon
-  lexicon/handshape_metric.cpp
-  lexicon/lexicon.cpp
-  lexicon/lexicon_exchange.cpp
-  lexicon/migrations.cpp
-  lexicon/sqlite_util.cpp
-)
-add_library(handshape::lexicon ALIAS handshape_lexicon)
-target_link_libraries(handshape_lexicon PUBLIC handshape::handshape PRIVATE SQLite::SQLite3)
-handshape_set_warnings(handshape_lexicon)
+# The lexicon (SQLite) and the transcription studio (HTTP server + page):
+# targets of their own, so the model library and its WebAssembly build stay
+# free of the database and the server.
+add_subdirectory(lexicon)
+if(HANDSHAPE_BUILD_STUDIO)
+  add_subdirectory(studio)
+endif()

@@ -1,4 +1,8 @@
 add_executable(handshape_cli main.cpp commands.cpp)
 set_target_properties(handshape_cli PROPERTIES OUTPUT_NAME handshape)
 target_link_libraries(handshape_cli PRIVATE handshape::handshape CLI11::CLI11)
+if(HANDSHAPE_BUILD_STUDIO)
+  target_sources(handshape_cli PRIVATE studio_commands.cpp)
+  target_link_libraries(handshape_cli PRIVATE handshape::studio)
+endif()
 handshape_set_warnings(handshape_cli)

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#include "studio_commands.h"
 #include <map>
 #include <string>
 
@@ -27,7 +28,25 @@ int main(int argc, char** argv) {
       app.add_subcommand("model", "Print the model: geometry, rest frames, twists q_i, limits");
   model_cmd->add_flag("--compact", model.output.compact, "print one-line JSON");
 
+  // `handshape studio` (studio_commands.h).
+  cli::StudioCommandSettings studio;
+  CLI::App* studio_cmd = app.add_subcommand(
+      "studio", "Serve the transcription studio: shape hands in the browser, save signs");
+  studio_cmd->add_option("--db", studio.db, "lexicon file (SQLite; created if missing)")
+      ->capture_default_str();
+  studio_cmd->add_option("--port", studio.port, "port; 0 picks a free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  studio_cmd->add_option("--host", studio.host, "address to bind (0.0.0.0: every interface)")
+      ->capture_default_str();
+  studio_cmd->add_flag("!--no-seed", studio.seed,
+                       "do not fill a new lexicon with the library handshapes");
+  studio_cmd->add_option("--web-root", studio.web_root,
+                         "serve the page from this directory instead of the built-in files");
+
   CLI11_PARSE(app, argc, argv);
+
+  if (*studio_cmd) return cli::runStudio(studio);
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;

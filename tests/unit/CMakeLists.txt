@@ -7,3 +7,7 @@ handshape_add_test(formats_test formats/handshape_json_test.cpp formats/pose_jso
 handshape_add_test(lexicon_test lexicon/lexicon_test.cpp lexicon/lexicon_concurrency_test.cpp
                    lexicon/lexicon_exchange_test.cpp LIBS handshape::lexicon SQLite::SQLite3)
 target_include_directories(lexicon_test PRIVATE ${PROJECT_SOURCE_DIR}/src/lexicon)
+if(HANDSHAPE_BUILD_STUDIO)
+  handshape_add_test(studio_test studio/studio_server_test.cpp
+                     LIBS handshape::studio SQLite::SQLite3 PkgConfig::HTTPLIB)
+endif()

@@ -1,0 +1,88 @@
+#pragma once
+// The transcription studio's HTTP server (docs/studio.md): the page, its
+// WebAssembly model and three.js, and a JSON API over the lexicon.
+//
+// The server owns no model logic: it calls the library's public API (the
+// lexicon, forward kinematics, the formats) and, through StudioHooks, the
+// parts other modules provide (the handshape library, collisions, thumbnails).
+// It binds to 127.0.0.1 unless told otherwise and, when bound to loopback,
+// answers only requests addressed to a loopback name (so a web page elsewhere
+// cannot reach it through DNS rebinding).
+
+#include "handshape/controls/controls.h"
+#include "handshape/core/result.h"
+#include "handshape/formats/handshape_json.h"
+#include "handshape/lexicon/lexicon.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace handshape {
+
+/// A named handshape the page can start from (the handshape library's
+/// entries, once it is there).
+struct LibraryShape {
+  std::string id;           ///< stable, [a-z0-9_]
+  std::string name;         ///< what a person reads: "B", "bent V"
+  std::string description;  ///< plain English, optional
+  Handshape shape;
+};
+
+/// What other modules plug into the studio. Every member is optional.
+struct StudioHooks {
+  /// The library handshapes: the picker, "nearest library handshape", seeding.
+  std::vector<LibraryShape> library;
+  /// Distance for the nearest library handshape; default landmarkMeanDistanceMm.
+  HandshapeMetric library_metric{};
+  /// Finger collisions of a right-hand pose, as a JSON array of
+  /// {"a", "b", "depth_mm"}. Unset: the page says collisions are not checked.
+  std::function<nlohmann::json(const HandshapeControls&)> collisions{};
+  /// A PNG thumbnail of a library handshape. Unset or nullopt: no thumbnail.
+  std::function<std::optional<std::string>(const LibraryShape&)> thumbnail{};
+};
+
+struct StudioSettings {
+  std::string host = "127.0.0.1";  ///< address to bind; 0.0.0.0 exposes the studio to the network
+  int port = 8080;                 ///< 0 picks a free port
+  /// Largest request body, bytes (an import of a whole lexicon). Larger: 413.
+  std::size_t max_body_bytes = 32u << 20;
+  /// Largest body for every other request (one sign, one pose). Larger: 413.
+  std::size_t max_json_bytes = 256u << 10;
+  /// Serve the page from this directory instead of the files built into the
+  /// binary (for working on the page without rebuilding). Empty: built in.
+  std::string web_root{};
+};
+
+/// Adds one sign per library handshape (gloss = its name, notes = its id and
+/// description) when the lexicon has no signs yet. Returns how many it added.
+LexiconResult<int> seedLexicon(Lexicon& lexicon, const std::vector<LibraryShape>& library,
+                               const std::string& transcriber = "handshape library");
+
+class StudioServer {
+ public:
+  StudioServer(Lexicon& lexicon, StudioSettings settings, StudioHooks hooks = {});
+  StudioServer(const StudioServer&) = delete;
+  StudioServer& operator=(const StudioServer&) = delete;
+  ~StudioServer();
+
+  /// Binds the port and starts serving on a background thread. An error
+  /// names the address when the port is taken or the host is not local.
+  Status start();
+  /// Stops serving and joins the thread. Idempotent.
+  void stop();
+  /// The bound port (after start), and the address to open in a browser.
+  int port() const;
+  std::string url() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace handshape

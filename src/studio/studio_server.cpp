@@ -1,0 +1,637 @@
+#include "handshape/studio/studio_server.h"
+
+#include "handshape/formats/pose_json.h"
+#include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/lexicon/lexicon_exchange.h"
+#include "handshape/model/hand_model.h"
+#include "handshape/studio/web_assets.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <httplib.h>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+namespace handshape {
+namespace {
+
+using nlohmann::json;
+
+// ---- responses ----------------------------------------------------------------
+
+void sendJson(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void sendError(httplib::Response& res, int status, const std::string& message,
+               json extra = json::object()) {
+  extra["error"] = message;
+  sendJson(res, status, extra);
+}
+
+int httpStatus(LexiconErrorKind kind) {
+  switch (kind) {
+    case LexiconErrorKind::BadInput:
+      return 400;
+    case LexiconErrorKind::NotFound:
+      return 404;
+    case LexiconErrorKind::Conflict:
+      return 409;
+    case LexiconErrorKind::Busy:
+      return 503;
+    case LexiconErrorKind::CorruptRow:
+      return 500;
+    case LexiconErrorKind::Storage:
+      return 500;
+  }
+  return 500;
+}
+
+template <class T>
+void sendFailure(httplib::Response& res, const LexiconResult<T>& r) {
+  sendError(res, httpStatus(r.kind()), r.error(), {{"kind", std::string(name(r.kind()))}});
+}
+
+const char* statusText(int status) {
+  switch (status) {
+    case 400:
+      return "bad request";
+    case 403:
+      return "forbidden";
+    case 404:
+      return "not found";
+    case 405:
+      return "method not allowed";
+    case 413:
+      return "request body too large";
+    case 414:
+      return "request URI too long";
+    case 431:
+      return "request header fields too large";
+    default:
+      return "request failed";
+  }
+}
+
+// ---- request parsing --------------------------------------------------------
+
+// Thrown inside a handler for a bad request; turned into a 4xx by dispatch.
+struct RequestError {
+  int status;
+  std::string message;
+};
+
+json parseBody(const httplib::Request& req, std::size_t max_bytes) {
+  if (req.body.size() > max_bytes)
+    throw RequestError{413, "request body is " + std::to_string(req.body.size()) +
+                                " bytes; this endpoint takes at most " + std::to_string(max_bytes)};
+  if (req.body.empty()) throw RequestError{400, "expected a JSON body"};
+  try {
+    return json::parse(req.body);
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    throw RequestError{
+        400, "malformed JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2))};
+  }
+}
+
+void rejectUnknown(const json& obj, std::initializer_list<std::string_view> known) {
+  for (const auto& [key, _] : obj.items())
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw RequestError{400, key + ": unknown field"};
+}
+
+std::string stringField(const json& obj, const char* key, bool required) {
+  const auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) {
+    if (required) throw RequestError{400, std::string(key) + ": missing"};
+    return {};
+  }
+  if (!it->is_string())
+    throw RequestError{400, std::string(key) + ": expected a string, got " + it->type_name()};
+  return it->get<std::string>();
+}
+
+std::optional<int> intField(const json& obj, const char* key) {
+  const auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return std::nullopt;
+  if (!it->is_number_integer() || it->get<std::int64_t>() < 0 ||
+      it->get<std::int64_t>() > 1'000'000'000)
+    throw RequestError{400, std::string(key) + ": expected a non-negative integer"};
+  return static_cast<int>(it->get<std::int64_t>());
+}
+
+Handshape handshapeField(const json& value, const std::string& where) {
+  Result<Handshape> h = handshapeFromJson(value);
+  if (!h) throw RequestError{400, where + "." + h.error()};
+  return std::move(h).value();
+}
+
+std::optional<Handshape> optionalHandshape(const json& obj, const char* key) {
+  const auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return std::nullopt;
+  return handshapeField(*it, key);
+}
+
+SignContent signContent(const json& body) {
+  if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+  rejectUnknown(
+      body, {"gloss", "notes", "transcriber", "dominant", "non_dominant", "end", "base_revision"});
+  SignContent c;
+  c.gloss = stringField(body, "gloss", true);
+  c.notes = stringField(body, "notes", false);
+  c.transcriber = stringField(body, "transcriber", false);
+  const auto dominant = body.find("dominant");
+  if (dominant == body.end() || dominant->is_null()) throw RequestError{400, "dominant: missing"};
+  c.dominant = handshapeField(*dominant, "dominant");
+  c.non_dominant = optionalHandshape(body, "non_dominant");
+  c.end = optionalHandshape(body, "end");
+  return c;
+}
+
+std::int64_t pathId(const std::string& text, const char* what) {
+  std::int64_t v = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || v < 1)
+    throw RequestError{404, std::string("no ") + what + " " + text};
+  return v;
+}
+
+int queryInt(const httplib::Request& req, const char* key, int fallback, int lo, int hi) {
+  if (!req.has_param(key)) return fallback;
+  const std::string v = req.get_param_value(key);
+  int out = 0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), out);
+  if (r.ec != std::errc() || r.ptr != v.data() + v.size() || out < lo || out > hi)
+    throw RequestError{400, std::string(key) + ": expected an integer in " + std::to_string(lo) +
+                                ".." + std::to_string(hi) + ", got '" + v + "'"};
+  return out;
+}
+
+bool queryBool(const httplib::Request& req, const char* key) {
+  if (!req.has_param(key)) return false;
+  const std::string v = req.get_param_value(key);
+  if (v == "1" || v == "true") return true;
+  if (v == "0" || v == "false" || v.empty()) return false;
+  throw RequestError{400, std::string(key) + ": expected true or false, got '" + v + "'"};
+}
+
+bool isLoopbackHost(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host == "[::1]" ||
+         host.starts_with("127.");
+}
+
+// The Host header without its port.
+std::string hostName(const std::string& header) {
+  if (header.starts_with("[")) {
+    const auto close = header.find(']');
+    return close == std::string::npos ? header : header.substr(0, close + 1);
+  }
+  return header.substr(0, header.find(':'));
+}
+
+}  // namespace
+
+// ---- seeding ------------------------------------------------------------------
+
+LexiconResult<int> seedLexicon(Lexicon& lexicon, const std::vector<LibraryShape>& library,
+                               const std::string& transcriber) {
+  LexiconResult<std::int64_t> count = lexicon.signCount();
+  if (!count) return count.failure();
+  if (count.value() > 0 || library.empty()) return 0;
+  std::vector<SignHistory> signs;
+  for (const LibraryShape& entry : library) {
+    Revision r;
+    r.number = 1;
+    r.created_at = "";  // filled below: importAll keeps times, so give it one
+    r.content.gloss = entry.name.empty() ? entry.id : entry.name;
+    r.content.notes = "Handshape library entry '" + entry.id + "'" +
+                      (entry.description.empty() ? "" : ": " + entry.description);
+    r.content.transcriber = transcriber;
+    r.content.dominant = entry.shape;
+    signs.push_back({0, {r}});
+  }
+  // One transaction for the whole seed: a failure leaves the lexicon empty.
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[64];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%S.000Z", &tm);
+  for (SignHistory& s : signs) s.revisions.front().created_at = stamp;
+  return lexicon.importAll(signs);
+}
+
+// ---- the server ---------------------------------------------------------------
+
+struct StudioServer::Impl {
+  Lexicon& lexicon;
+  StudioSettings settings;
+  StudioHooks hooks;
+  httplib::Server server;
+  std::thread thread;
+  int port = 0;
+  std::mutex mutex;
+  bool stopped = true;
+
+  using Params = std::vector<std::string>;
+  using Handler = std::function<void(const httplib::Request&, httplib::Response&, const Params&)>;
+  struct Route {
+    std::string method;
+    std::regex pattern;
+    Handler handler;
+  };
+  std::vector<Route> routes;
+
+  Impl(Lexicon& l, StudioSettings s, StudioHooks h)
+      : lexicon(l), settings(std::move(s)), hooks(std::move(h)) {
+    if (!hooks.library_metric) hooks.library_metric = landmarkMeanDistanceMm;
+    registerRoutes();
+    server.set_payload_max_length(settings.max_body_bytes);
+    // httplib's default also sets SO_REUSEPORT, which would let a second
+    // studio bind the same port and silently share it; keep SO_REUSEADDR only
+    // (restarting right after a stop still works).
+    server.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
+    // httplib answers some errors itself (413 on a too-large body, 400 on a
+    // malformed request line); give those a JSON body like ours.
+    server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+      if (res.body.empty()) sendError(res, res.status, statusText(res.status));
+    });
+    server.set_exception_handler(
+        [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+          std::string what = "internal error";
+          try {
+            if (ep) std::rethrow_exception(ep);
+          } catch (const std::exception& e) {
+            what += std::string(": ") + e.what();
+          } catch (...) {
+          }
+          sendError(res, 500, what);
+        });
+    const bool loopback = isLoopbackHost(settings.host);
+    server.set_pre_routing_handler([loopback](const httplib::Request& req, httplib::Response& res) {
+      if (loopback && !isLoopbackHost(hostName(req.get_header_value("Host")))) {
+        sendError(res, 403, "this studio only answers requests addressed to localhost");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+    auto dispatcher = [this](const httplib::Request& req, httplib::Response& res) {
+      dispatch(req, res);
+    };
+    server.Get(".*", dispatcher);
+    server.Post(".*", dispatcher);
+    server.Put(".*", dispatcher);
+    server.Delete(".*", dispatcher);
+    server.Patch(".*", dispatcher);
+    server.Options(".*", dispatcher);
+  }
+
+  void route(const char* method, const char* pattern, Handler handler) {
+    routes.push_back({method, std::regex(pattern), std::move(handler)});
+  }
+
+  void dispatch(const httplib::Request& req, httplib::Response& res) {
+    try {
+      std::vector<std::string> allowed;
+      for (const Route& r : routes) {
+        std::smatch m;
+        if (!std::regex_match(req.path, m, r.pattern)) continue;
+        if (r.method != req.method && !(r.method == "GET" && req.method == "HEAD")) {
+          allowed.push_back(r.method);
+          continue;
+        }
+        Params params;
+        for (std::size_t i = 1; i < m.size(); ++i) params.push_back(m[i].str());
+        r.handler(req, res, params);
+        return;
+      }
+      if (!allowed.empty()) {
+        std::string allow;
+        for (const std::string& a : allowed) allow += (allow.empty() ? "" : ", ") + a;
+        res.set_header("Allow", allow);
+        sendError(res, 405,
+                  req.method + " is not allowed on " + req.path + " (allowed: " + allow + ")");
+        return;
+      }
+      if (req.method == "GET" || req.method == "HEAD") {
+        if (serveStatic(req, res)) return;
+      }
+      sendError(res, 404, "no such endpoint: " + req.method + " " + req.path);
+    } catch (const RequestError& e) {
+      sendError(res, e.status, e.message);
+    }
+  }
+
+  // ---- static files ----
+  bool serveStatic(const httplib::Request& req, httplib::Response& res) {
+    if (req.path.starts_with("/api/")) return false;
+    const std::string path = req.path == "/" ? "/index.html" : req.path;
+    res.set_header("Cache-Control", "no-cache");
+    if (!settings.web_root.empty()) {
+      // Refuse anything that could step outside the root.
+      if (path.find("..") != std::string::npos || path.find('\\') != std::string::npos)
+        return false;
+      const std::filesystem::path file = std::filesystem::path(settings.web_root) / path.substr(1);
+      std::ifstream in(file, std::ios::binary);
+      if (!in || std::filesystem::is_directory(file)) return false;
+      std::ostringstream content;
+      content << in.rdbuf();
+      res.status = 200;
+      res.set_content(content.str(), std::string(mimeType(path)));
+      return true;
+    }
+    for (const WebAsset& asset : embeddedWebAssets()) {
+      if (asset.path != path) continue;
+      res.status = 200;
+      res.set_content(asset.data.data(), asset.data.size(), std::string(mimeType(path)).c_str());
+      return true;
+    }
+    if (path == "/index.html") {
+      res.status = 503;
+      res.set_content(
+          "<!doctype html><title>Handshape studio</title><p>This build has no studio page: "
+          "run <code>npm ci</code> and configure with Emscripten installed (docs/studio.md). "
+          "The JSON API under /api/ works.</p>",
+          "text/html; charset=utf-8");
+      return true;
+    }
+    return false;
+  }
+
+  // ---- API ----
+  json libraryJson(const LibraryShape& e) const {
+    return {{"id", e.id},
+            {"name", e.name},
+            {"description", e.description},
+            {"handshape", toJson(e.shape)},
+            {"thumbnail",
+             hooks.thumbnail ? json("/api/library/" + e.id + "/thumbnail.png") : json(nullptr)}};
+  }
+
+  json nearestLibrary(const HandshapeControls& controls, int count) const {
+    std::vector<std::pair<double, const LibraryShape*>> near;
+    for (const LibraryShape& e : hooks.library)
+      near.emplace_back(hooks.library_metric(controls, e.shape.controls), &e);
+    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
+      return a.first < b.first || (a.first == b.first && a.second->id < b.second->id);
+    });
+    json out = json::array();
+    for (int i = 0; i < count && i < static_cast<int>(near.size()); ++i)
+      out.push_back({{"id", near[static_cast<std::size_t>(i)].second->id},
+                     {"name", near[static_cast<std::size_t>(i)].second->name},
+                     {"distance_mm", near[static_cast<std::size_t>(i)].first}});
+    return out;
+  }
+
+  void registerRoutes() {
+    route("GET", "/api/health", [this](auto&, auto& res, auto&) {
+      LexiconResult<std::int64_t> n = lexicon.signCount();
+      if (!n) return sendFailure(res, n);
+      sendJson(res, 200,
+               {{"ok", true},
+                {"schema_version", Lexicon::schemaVersion()},
+                {"signs", n.value()},
+                {"library", hooks.library.size()},
+                {"collisions", static_cast<bool>(hooks.collisions)}});
+    });
+    route("GET", "/api/model", [](auto&, auto& res, auto&) {
+      const HandModel& model = HandModel::standard();
+      json controls = json::array();
+      for (int i = 0; i < kControlCount; ++i) {
+        const auto c = static_cast<Control>(i);
+        const RangeDeg r = controlRange(model.limits(), c);
+        controls.push_back({{"name", name(c)},
+                            {"min", r.min},
+                            {"max", r.max},
+                            {"neutral", get(HandshapeControls{}, c)}});
+      }
+      json out = modelJson(model);
+      out["controls"] = std::move(controls);
+      sendJson(res, 200, out);
+    });
+    route("POST", "/api/pose", [this](const httplib::Request& req, auto& res, auto&) {
+      const json body = parseBody(req, settings.max_json_bytes);
+      const Handshape h = handshapeField(body, "handshape");
+      const HandModel& model = HandModel::standard();
+      ClampReport clamps;
+      const JointAngles angles = jointAngles(model, h.controls, &clamps);
+      HandPose pose;
+      forwardKinematics(model, angles, pose, {.side = h.side});
+      json out = poseJson(angles, pose, clamps, h.side);
+      out["nearest_library"] = nearestLibrary(h.controls, 3);
+      out["collisions"] = hooks.collisions ? hooks.collisions(h.controls) : json(nullptr);
+      sendJson(res, 200, out);
+    });
+    route("GET", "/api/library", [this](auto&, auto& res, auto&) {
+      json out = json::array();
+      for (const LibraryShape& e : hooks.library) out.push_back(libraryJson(e));
+      sendJson(res, 200, {{"entries", out}});
+    });
+    route("GET", R"(/api/library/([^/]+)/thumbnail\.png)",
+          [this](auto&, httplib::Response& res, const Params& p) {
+            for (const LibraryShape& e : hooks.library) {
+              if (e.id != p[0]) continue;
+              std::optional<std::string> png = hooks.thumbnail ? hooks.thumbnail(e) : std::nullopt;
+              if (!png) return sendError(res, 404, "no thumbnail for '" + p[0] + "'");
+              res.set_header("Cache-Control", "max-age=3600");
+              res.set_content(*png, "image/png");
+              return;
+            }
+            sendError(res, 404, "no library handshape '" + p[0] + "'");
+          });
+    route("GET", "/api/signs", [this](const httplib::Request& req, auto& res, auto&) {
+      GlossQuery q;
+      q.text = req.get_param_value("q");
+      q.limit = queryInt(req, "limit", 50, 1, 1000);
+      q.offset = queryInt(req, "offset", 0, 0, 1'000'000'000);
+      q.include_deleted = queryBool(req, "include_deleted");
+      LexiconResult<std::vector<Revision>> r = lexicon.findByGloss(q);
+      if (!r) return sendFailure(res, r);
+      json signs = json::array();
+      for (const Revision& rev : r.value()) signs.push_back(revisionToJson(rev));
+      sendJson(res, 200, {{"signs", signs}});
+    });
+    route("POST", "/api/signs", [this](const httplib::Request& req, auto& res, auto&) {
+      const json body = parseBody(req, settings.max_json_bytes);
+      const SignContent c = signContent(body);
+      LexiconResult<Revision> r = lexicon.createSign(c);
+      if (!r) return sendFailure(res, r);
+      res.set_header("Location", "/api/signs/" + std::to_string(r.value().sign_id));
+      sendJson(res, 201, revisionToJson(r.value()));
+    });
+    route("GET", R"(/api/signs/([^/]+))", [this](auto&, auto& res, const Params& p) {
+      LexiconResult<Revision> r = lexicon.current(pathId(p[0], "sign"));
+      if (!r) return sendFailure(res, r);
+      sendJson(res, 200, revisionToJson(r.value()));
+    });
+    route("PUT", R"(/api/signs/([^/]+))",
+          [this](const httplib::Request& req, auto& res, const Params& p) {
+            const std::int64_t id = pathId(p[0], "sign");
+            const json body = parseBody(req, settings.max_json_bytes);
+            const SignContent c = signContent(body);
+            LexiconResult<Revision> r = lexicon.reviseSign(id, c, intField(body, "base_revision"));
+            if (!r) return sendFailure(res, r);
+            sendJson(res, 200, revisionToJson(r.value()));
+          });
+    route("DELETE", R"(/api/signs/([^/]+))",
+          [this](const httplib::Request& req, auto& res, const Params& p) {
+            const std::int64_t id = pathId(p[0], "sign");
+            std::optional<int> base;
+            if (req.has_param("base_revision"))
+              base = queryInt(req, "base_revision", 0, 1, 1'000'000'000);
+            LexiconResult<Revision> r =
+                lexicon.deleteSign(id, req.get_param_value("transcriber"), base);
+            if (!r) return sendFailure(res, r);
+            sendJson(res, 200, revisionToJson(r.value()));
+          });
+    route("GET", R"(/api/signs/([^/]+)/revisions)", [this](auto&, auto& res, const Params& p) {
+      LexiconResult<std::vector<Revision>> r = lexicon.history(pathId(p[0], "sign"));
+      if (!r) return sendFailure(res, r);
+      json out = json::array();
+      for (const Revision& rev : r.value()) out.push_back(revisionToJson(rev));
+      sendJson(res, 200, {{"revisions", out}});
+    });
+    route("GET", R"(/api/signs/([^/]+)/revisions/([^/]+))",
+          [this](auto&, auto& res, const Params& p) {
+            const std::int64_t id = pathId(p[0], "sign");
+            LexiconResult<Revision> r =
+                lexicon.revision(id, static_cast<int>(pathId(p[1], "revision")));
+            if (!r) return sendFailure(res, r);
+            sendJson(res, 200, revisionToJson(r.value()));
+          });
+    route("POST", R"(/api/signs/([^/]+)/revisions/([^/]+)/restore)",
+          [this](const httplib::Request& req, auto& res, const Params& p) {
+            const std::int64_t id = pathId(p[0], "sign");
+            const int number = static_cast<int>(pathId(p[1], "revision"));
+            std::string transcriber;
+            if (!req.body.empty()) {
+              const json body = parseBody(req, settings.max_json_bytes);
+              if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+              rejectUnknown(body, {"transcriber"});
+              transcriber = stringField(body, "transcriber", false);
+            }
+            LexiconResult<Revision> r = lexicon.restoreRevision(id, number, transcriber);
+            if (!r) return sendFailure(res, r);
+            sendJson(res, 201, revisionToJson(r.value()));
+          });
+    route("POST", "/api/search/handshape", [this](const httplib::Request& req, auto& res, auto&) {
+      const json body = parseBody(req, settings.max_json_bytes);
+      if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+      rejectUnknown(body, {"handshape", "limit"});
+      const auto h = body.find("handshape");
+      if (h == body.end()) throw RequestError{400, "handshape: missing"};
+      const Handshape shape = handshapeField(*h, "handshape");
+      const std::optional<int> limit = intField(body, "limit");
+      LexiconResult<std::vector<NearSign>> r =
+          lexicon.findByHandshape(shape.controls, limit.value_or(10));
+      if (!r) return sendFailure(res, r);
+      json out = json::array();
+      for (const NearSign& n : r.value()) {
+        json j = revisionToJson(n.revision);
+        j["distance"] = n.distance;
+        out.push_back(std::move(j));
+      }
+      sendJson(res, 200, {{"signs", out}});
+    });
+    route("GET", "/api/export", [this](const httplib::Request& req, auto& res, auto&) {
+      const std::string format = req.has_param("format") ? req.get_param_value("format") : "json";
+      if (format != "json" && format != "csv")
+        throw RequestError{400, "format: expected json or csv, got '" + format + "'"};
+      LexiconResult<std::vector<SignHistory>> all = lexicon.exportAll();
+      if (!all) return sendFailure(res, all);
+      res.status = 200;
+      res.set_header("Content-Disposition", "attachment; filename=\"lexicon." + format + "\"");
+      if (format == "json")
+        res.set_content(lexiconToJson(all.value()).dump(1), "application/json");
+      else
+        res.set_content(lexiconToCsv(all.value()), "text/csv; charset=utf-8");
+    });
+    route("POST", "/api/import", [this](const httplib::Request& req, auto& res, auto&) {
+      const std::string format = req.has_param("format") ? req.get_param_value("format") : "json";
+      if (format != "json" && format != "csv")
+        throw RequestError{400, "format: expected json or csv, got '" + format + "'"};
+      if (req.body.empty()) throw RequestError{400, "expected the file as the request body"};
+      ImportProblems problems;
+      Result<std::vector<SignHistory>> parsed = format == "json"
+                                                    ? parseLexiconJson(req.body, &problems)
+                                                    : parseLexiconCsv(req.body, &problems);
+      if (!parsed)
+        return sendError(res, 400, "nothing was imported: " + parsed.error(),
+                         {{"problems", problems.problems}});
+      std::size_t revisions = 0;
+      for (const SignHistory& s : parsed.value()) revisions += s.revisions.size();
+      LexiconResult<int> r = lexicon.importAll(parsed.value());
+      if (!r) return sendFailure(res, r);
+      sendJson(res, 200, {{"imported_signs", r.value()}, {"imported_revisions", revisions}});
+    });
+  }
+};
+
+StudioServer::StudioServer(Lexicon& lexicon, StudioSettings settings, StudioHooks hooks)
+    : impl_(std::make_unique<Impl>(lexicon, std::move(settings), std::move(hooks))) {}
+
+StudioServer::~StudioServer() { stop(); }
+
+Status StudioServer::start() {
+  HANDSHAPE_ASSERT(!impl_->thread.joinable(), "StudioServer::start called twice");
+  const std::string where = impl_->settings.host + ":" + std::to_string(impl_->settings.port);
+  if (impl_->settings.port < 0 || impl_->settings.port > 65535)
+    return Error{"port " + std::to_string(impl_->settings.port) + ": expected 0..65535"};
+  if (impl_->settings.port == 0) {
+    impl_->port = impl_->server.bind_to_any_port(impl_->settings.host);
+    if (impl_->port <= 0) return Error{"cannot listen on " + impl_->settings.host};
+  } else {
+    if (!impl_->server.bind_to_port(impl_->settings.host, impl_->settings.port))
+      return Error{"cannot listen on " + where + " (in use, or not an address of this machine)"};
+    impl_->port = impl_->settings.port;
+  }
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopped = false;
+  }
+  impl_->thread = std::thread([this] {
+    impl_->server.listen_after_bind();
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopped = true;
+  });
+  return Ok{};
+}
+
+void StudioServer::stop() {
+  if (!impl_ || !impl_->thread.joinable()) return;
+  // httplib's stop() only closes a socket that is already being served; wait
+  // for the listening loop to start if stop() comes right after start().
+  for (;;) {
+    {
+      std::lock_guard lock(impl_->mutex);
+      if (impl_->stopped || impl_->server.is_running()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  impl_->server.stop();
+  impl_->thread.join();
+}
+
+int StudioServer::port() const { return impl_->port; }
+
+std::string StudioServer::url() const {
+  const std::string& host = impl_->settings.host;
+  const std::string shown = host == "0.0.0.0" || host.empty()     ? "127.0.0.1"
+                            : host.find(':') != std::string::npos ? "[" + host + "]"
+                                                                  : host;
+  return "http://" + shown + ":" + std::to_string(impl_->port) + "/";
+}
+
+}  // namespace handshape

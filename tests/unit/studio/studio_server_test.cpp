@@ -1,0 +1,467 @@
+// The studio's JSON API, end to end over HTTP: every endpoint, and every
+// error (malformed and oversized requests, unknown routes, wrong methods,
+// foreign Host headers, busy and broken databases), with many clients at once.
+#include "handshape/studio/studio_server.h"
+
+#include "handshape/formats/pose_json.h"
+#include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/lexicon/lexicon_exchange.h"
+#include "handshape/model/hand_model.h"
+
+#include <gtest/gtest.h>
+
+#include "support/temp_dir.h"
+#include "support/tolerances.h"
+#include <atomic>
+#include <fstream>
+#include <httplib.h>
+#include <sqlite3.h>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace handshape {
+namespace {
+
+using nlohmann::json;
+using testing::TempDir;
+
+HandshapeControls fist() {
+  HandshapeControls c;
+  for (Finger f : kFingers) {
+    c.finger(f).bend = 90;
+    c.finger(f).hook = 100;
+  }
+  return c;
+}
+
+std::vector<LibraryShape> testLibrary() {
+  LibraryShape b{"b", "B", "flat hand", {}};
+  LibraryShape s{"s", "S", "fist", {"S", Side::Right, fist()}};
+  return {b, s};
+}
+
+class StudioApi : public ::testing::Test {
+ protected:
+  void SetUp() override { startServer({}); }
+
+  void startServer(StudioHooks hooks, StudioSettings settings = {}) {
+    server_.reset();
+    lexicon_.reset();
+    LexiconResult<Lexicon> l =
+        Lexicon::open({.path = dir_.file("lex.sqlite"), .busy_timeout_ms = 100});
+    ASSERT_TRUE(l.ok()) << l.error();
+    lexicon_ = std::make_unique<Lexicon>(std::move(l).value());
+    if (hooks.library.empty()) hooks.library = testLibrary();
+    settings.port = 0;
+    server_ = std::make_unique<StudioServer>(*lexicon_, settings, std::move(hooks));
+    Status s = server_->start();
+    ASSERT_TRUE(s.ok()) << s.error();
+  }
+
+  httplib::Client client() const { return httplib::Client("127.0.0.1", server_->port()); }
+
+  // A request; returns status and parsed body (null if not JSON).
+  struct Reply {
+    int status = 0;
+    json body;
+    std::string text;
+    std::string content_type;
+    httplib::Headers headers;
+  };
+  Reply send(const std::string& method, const std::string& path, const std::string& body = "",
+             const std::string& type = "application/json") const {
+    httplib::Client c = client();
+    httplib::Result r = method == "GET"      ? c.Get(path)
+                        : method == "POST"   ? c.Post(path, body, type)
+                        : method == "PUT"    ? c.Put(path, body, type)
+                        : method == "DELETE" ? c.Delete(path)
+                        : method == "PATCH"  ? c.Patch(path, body, type)
+                                             : c.Options(path);
+    Reply out;
+    if (!r) {
+      ADD_FAILURE() << method << " " << path << ": no response";
+      return out;
+    }
+    out.status = r->status;
+    out.text = r->body;
+    out.content_type = r->get_header_value("Content-Type");
+    out.headers = r->headers;
+    out.body = json::parse(r->body, nullptr, false);
+    return out;
+  }
+  Reply post(const std::string& path, const json& body) const {
+    return send("POST", path, body.dump());
+  }
+
+  static json signBody(const std::string& gloss, double index_bend = 0) {
+    Handshape h;
+    h.controls.finger(Finger::Index).bend = index_bend;
+    return {{"gloss", gloss}, {"transcriber", "tester"}, {"dominant", toJson(h)}};
+  }
+
+  // Every error reply is JSON with a message.
+  static void expectError(const Reply& r, int status, const std::string& fragment = "") {
+    EXPECT_EQ(r.status, status) << r.text;
+    ASSERT_TRUE(r.body.is_object()) << "not JSON: " << r.text;
+    ASSERT_TRUE(r.body.contains("error")) << r.text;
+    EXPECT_NE(r.body["error"].get<std::string>().find(fragment), std::string::npos) << r.text;
+  }
+
+  TempDir dir_;
+  std::unique_ptr<Lexicon> lexicon_;
+  std::unique_ptr<StudioServer> server_;
+};
+
+TEST_F(StudioApi, HealthAndModel) {
+  Reply h = send("GET", "/api/health");
+  ASSERT_EQ(h.status, 200);
+  EXPECT_EQ(h.body["schema_version"], Lexicon::schemaVersion());
+  EXPECT_EQ(h.body["library"], 2);
+  Reply m = send("GET", "/api/model");
+  ASSERT_EQ(m.status, 200);
+  ASSERT_EQ(m.body["controls"].size(), static_cast<std::size_t>(kControlCount));
+  for (int i = 0; i < kControlCount; ++i) {
+    const auto c = static_cast<Control>(i);
+    const RangeDeg r = controlRange(HandModel::standard().limits(), c);
+    EXPECT_EQ(m.body["controls"][static_cast<std::size_t>(i)]["name"], name(c));
+    EXPECT_EQ(m.body["controls"][static_cast<std::size_t>(i)]["min"], r.min);
+    EXPECT_EQ(m.body["controls"][static_cast<std::size_t>(i)]["max"], r.max);
+  }
+}
+
+TEST_F(StudioApi, PoseMatchesTheLibraryAndReportsClampsAndTheNearestLibraryShape) {
+  Handshape h;
+  h.side = Side::Left;
+  h.controls = fist();
+  h.controls.finger(Finger::Index).bend = 500;  // out of range
+  Reply r = post("/api/pose", toJson(h));
+  ASSERT_EQ(r.status, 200) << r.text;
+  HandPose pose;
+  ClampReport clamps;
+  poseFromControls(HandModel::standard(), h.controls, pose, &clamps, {.side = Side::Left});
+  for (int i = 0; i < kLandmarkCount; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(r.body["landmarks"][static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]
+                      .get<double>(),
+                  pose.landmarks[static_cast<std::size_t>(i)][k], testing::kPositionCrossCheckMm);
+  ASSERT_EQ(r.body["clamped"].size(), 1u);
+  EXPECT_EQ(r.body["clamped"][0]["control"], "index.bend");
+  EXPECT_EQ(r.body["clamped"][0]["asked"], 500);
+  EXPECT_EQ(r.body["nearest_library"][0]["id"], "s") << "a fist is nearest to S";
+  EXPECT_EQ(r.body["nearest_library"][1]["id"], "b");
+  EXPECT_LT(r.body["nearest_library"][0]["distance_mm"].get<double>(),
+            r.body["nearest_library"][1]["distance_mm"].get<double>());
+  EXPECT_TRUE(r.body["collisions"].is_null()) << "no collision checker plugged in";
+
+  expectError(post("/api/pose", {{"index", {{"bend", "x"}}}}), 400,
+              "index.bend: expected a number");
+  expectError(post("/api/pose", {{"indx", {}}}), 400, "indx: unknown field");
+}
+
+TEST_F(StudioApi, HooksArePluggedThrough) {
+  StudioHooks hooks;
+  hooks.collisions = [](const HandshapeControls& c) {
+    return json::array({{{"a", "index.distal"}, {"b", "middle.distal"}, {"depth_mm", c.thumb.ip}}});
+  };
+  hooks.thumbnail = [](const LibraryShape& e) -> std::optional<std::string> {
+    if (e.id != "b") return std::nullopt;
+    return std::string("\x89PNG fake", 9);
+  };
+  startServer(std::move(hooks));
+  Handshape h;
+  h.controls.thumb.ip = 3;
+  Reply r = post("/api/pose", toJson(h));
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.body["collisions"][0]["depth_mm"], 3);
+  Reply lib = send("GET", "/api/library");
+  ASSERT_EQ(lib.status, 200);
+  EXPECT_EQ(lib.body["entries"][0]["thumbnail"], "/api/library/b/thumbnail.png");
+  Reply png = send("GET", "/api/library/b/thumbnail.png");
+  EXPECT_EQ(png.status, 200);
+  EXPECT_EQ(png.content_type, "image/png");
+  EXPECT_EQ(png.text.size(), 9u);
+  expectError(send("GET", "/api/library/s/thumbnail.png"), 404, "no thumbnail");
+  expectError(send("GET", "/api/library/zz/thumbnail.png"), 404, "no library handshape");
+}
+
+TEST_F(StudioApi, LibraryListsEveryEntryWithItsHandshape) {
+  Reply lib = send("GET", "/api/library");
+  ASSERT_EQ(lib.status, 200);
+  ASSERT_EQ(lib.body["entries"].size(), 2u);
+  EXPECT_EQ(lib.body["entries"][1]["name"], "S");
+  Result<Handshape> s = handshapeFromJson(lib.body["entries"][1]["handshape"]);
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_EQ(s.value().controls, fist());
+  EXPECT_TRUE(lib.body["entries"][0]["thumbnail"].is_null());
+  expectError(send("GET", "/api/library/b/thumbnail.png"), 404);
+}
+
+TEST_F(StudioApi, SignsLifeCycle) {
+  Reply created = post("/api/signs", signBody("MOTHER", 10));
+  ASSERT_EQ(created.status, 201) << created.text;
+  const int id = created.body["sign"];
+  EXPECT_EQ(created.body["revision"], 1);
+  bool has_location = false;
+  for (const auto& [k, v] : created.headers)
+    has_location = has_location || (k == "Location" && v == "/api/signs/" + std::to_string(id));
+  EXPECT_TRUE(has_location);
+  const std::string path = "/api/signs/" + std::to_string(id);
+
+  json edit = signBody("MOTHER", 20);
+  edit["base_revision"] = 1;
+  Reply revised = send("PUT", path, edit.dump());
+  ASSERT_EQ(revised.status, 200) << revised.text;
+  EXPECT_EQ(revised.body["revision"], 2);
+  // A second editor still on revision 1 gets a conflict, and nothing changes.
+  expectError(send("PUT", path, edit.dump()), 409, "current one is 2");
+
+  Reply current = send("GET", path);
+  ASSERT_EQ(current.status, 200);
+  EXPECT_EQ(current.body["dominant"]["index"]["bend"], 20);
+
+  Reply history = send("GET", path + "/revisions");
+  ASSERT_EQ(history.status, 200);
+  ASSERT_EQ(history.body["revisions"].size(), 2u);
+  EXPECT_EQ(history.body["revisions"][0]["dominant"]["index"]["bend"], 10);
+  Reply one = send("GET", path + "/revisions/1");
+  ASSERT_EQ(one.status, 200);
+  EXPECT_EQ(one.body["revision"], 1);
+
+  Reply restored = post(path + "/revisions/1/restore", {{"transcriber", "reviewer"}});
+  ASSERT_EQ(restored.status, 201) << restored.text;
+  EXPECT_EQ(restored.body["revision"], 3);
+  EXPECT_EQ(restored.body["restored_from"], 1);
+  EXPECT_EQ(restored.body["dominant"]["index"]["bend"], 10);
+  EXPECT_EQ(restored.body["transcriber"], "reviewer");
+
+  Reply deleted = send("DELETE", path + "?transcriber=editor&base_revision=3");
+  ASSERT_EQ(deleted.status, 200) << deleted.text;
+  EXPECT_EQ(deleted.body["deleted"], true);
+  EXPECT_EQ(send("GET", "/api/signs?q=moth").body["signs"].size(), 0u);
+  EXPECT_EQ(send("GET", "/api/signs?q=moth&include_deleted=true").body["signs"].size(), 1u);
+  expectError(send("DELETE", path), 409, "already deleted");
+  EXPECT_EQ(post(path + "/revisions/3/restore", json::object()).status, 201);
+
+  expectError(send("GET", "/api/signs/999"), 404, "no sign 999");
+  expectError(send("GET", "/api/signs/abc"), 404);
+  expectError(send("GET", path + "/revisions/9"), 404, "no revision 9");
+  expectError(send("PUT", "/api/signs/999", signBody("X").dump()), 404);
+  expectError(post("/api/signs/999/revisions/1/restore", json::object()), 404);
+  expectError(post(path + "/revisions/1/restore", {{"who", "x"}}), 400, "who: unknown field");
+}
+
+TEST_F(StudioApi, SignRequestsAreValidatedFieldByField) {
+  expectError(post("/api/signs", {{"dominant", json::object()}}), 400, "gloss: missing");
+  expectError(post("/api/signs", {{"gloss", "X"}}), 400, "dominant: missing");
+  expectError(post("/api/signs", {{"gloss", 5}, {"dominant", json::object()}}), 400,
+              "gloss: expected a string");
+  expectError(post("/api/signs", {{"gloss", "X"}, {"dominant", {{"thumb", {{"ip", true}}}}}}), 400,
+              "dominant.thumb.ip: expected a number");
+  expectError(post("/api/signs", {{"gloss", "X"}, {"dominant", json::object()}, {"colour", 1}}),
+              400, "colour: unknown field");
+  expectError(post("/api/signs", {{"gloss", "   "}, {"dominant", json::object()}}), 400,
+              "gloss: must not be empty");
+  expectError(post("/api/signs", json::array()), 400, "expected a JSON object");
+  json bad_base = signBody("X");
+  bad_base["base_revision"] = "one";
+  expectError(send("PUT", "/api/signs/1", bad_base.dump()), 400, "base_revision");
+  expectError(send("GET", "/api/signs?limit=0"), 400, "limit");
+  expectError(send("GET", "/api/signs?limit=ten"), 400, "limit");
+  expectError(send("GET", "/api/signs?include_deleted=maybe"), 400, "include_deleted");
+  EXPECT_EQ(lexicon_->signCount().value(), 0);
+}
+
+TEST_F(StudioApi, SearchByGlossAndByHandshape) {
+  ASSERT_EQ(post("/api/signs", signBody("GRANDMOTHER")).status, 201);
+  ASSERT_EQ(post("/api/signs", signBody("MOTHER", 60)).status, 201);
+  json fist_sign = signBody("FIST");
+  fist_sign["dominant"] = toJson(Handshape{"", Side::Right, fist()});
+  ASSERT_EQ(post("/api/signs", fist_sign).status, 201);
+
+  Reply by_gloss = send("GET", "/api/signs?q=Mother");
+  ASSERT_EQ(by_gloss.status, 200);
+  ASSERT_EQ(by_gloss.body["signs"].size(), 2u);
+  EXPECT_EQ(by_gloss.body["signs"][0]["gloss"], "MOTHER") << "prefix matches first";
+  EXPECT_EQ(send("GET", "/api/signs?limit=1&offset=1").body["signs"].size(), 1u);
+
+  Reply near = post("/api/search/handshape",
+                    {{"handshape", toJson(Handshape{"", Side::Right, fist()})}, {"limit", 2}});
+  ASSERT_EQ(near.status, 200) << near.text;
+  ASSERT_EQ(near.body["signs"].size(), 2u);
+  EXPECT_EQ(near.body["signs"][0]["gloss"], "FIST");
+  EXPECT_EQ(near.body["signs"][0]["distance"], 0.0);
+  EXPECT_EQ(near.body["signs"][1]["gloss"], "MOTHER");
+  expectError(post("/api/search/handshape", json::object()), 400, "handshape: missing");
+  expectError(post("/api/search/handshape", {{"handshape", json::object()}, {"limit", -1}}), 400,
+              "limit");
+}
+
+TEST_F(StudioApi, ExportAndImportRoundTripAndBadImportsChangeNothing) {
+  ASSERT_EQ(post("/api/signs", signBody("HELLO, \"WORLD\"")).status, 201);
+  ASSERT_EQ(send("PUT", "/api/signs/1", signBody("HELLO", 30).dump()).status, 200);
+  Reply j = send("GET", "/api/export?format=json");
+  ASSERT_EQ(j.status, 200);
+  EXPECT_EQ(j.body["format"], kLexiconFormat);
+  Reply csv = send("GET", "/api/export?format=csv");
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
+  expectError(send("GET", "/api/export?format=xml"), 400, "format");
+
+  Reply imported = send("POST", "/api/import?format=csv", csv.text, "text/csv");
+  ASSERT_EQ(imported.status, 200) << imported.text;
+  EXPECT_EQ(imported.body["imported_signs"], 1);
+  EXPECT_EQ(imported.body["imported_revisions"], 2);
+  Reply imported_json = send("POST", "/api/import?format=json", j.text);
+  ASSERT_EQ(imported_json.status, 200) << imported_json.text;
+  Reply all = send("GET", "/api/signs?q=hello");
+  ASSERT_EQ(all.body["signs"].size(), 3u);
+  for (const json& s : all.body["signs"]) {
+    EXPECT_EQ(s["revision"], 2);
+    EXPECT_EQ(s["dominant"]["index"]["bend"], 30);
+  }
+
+  std::string broken = csv.text;
+  broken +=
+      "7,1,2026-01-01T00:00:00Z,t,BAD,,0,,right,,10,0,0,0,zero,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,,,,,,,,"
+      ",,,,,,,,,,,,,,,,,,,,,\r\n";
+  Reply bad = send("POST", "/api/import?format=csv", broken, "text/csv");
+  expectError(bad, 400, "nothing was imported");
+  ASSERT_TRUE(bad.body["problems"].is_array());
+  ASSERT_EQ(bad.body["problems"].size(), 1u) << bad.text;
+  EXPECT_NE(bad.body["problems"][0].get<std::string>().find("line 4"), std::string::npos)
+      << bad.text;
+  EXPECT_EQ(lexicon_->signCount().value(), 3) << "the good rows before it were not imported either";
+  expectError(send("POST", "/api/import?format=json", "{\"format\": 1}"), 400, "format");
+  expectError(send("POST", "/api/import?format=yaml", "x"), 400, "format");
+  expectError(send("POST", "/api/import", ""), 400);
+}
+
+TEST_F(StudioApi, MalformedOversizedUnknownAndWrongMethodRequestsGetJsonErrors) {
+  expectError(send("POST", "/api/signs", "{\"gloss\": "), 400, "malformed JSON");
+  expectError(send("POST", "/api/pose", "not json at all"), 400, "malformed JSON");
+  expectError(send("POST", "/api/pose", ""), 400, "expected a JSON body");
+  const std::string big(300 * 1024, ' ');
+  expectError(send("POST", "/api/signs", "{" + big + "}"), 413, "at most");
+  expectError(send("GET", "/api/nothing-here"), 404, "no such endpoint");
+  expectError(send("GET", "/no/such/page.js"), 404);
+  Reply wrong = send("DELETE", "/api/library");
+  expectError(wrong, 405, "allowed: GET");
+  bool allow = false;
+  for (const auto& [k, v] : wrong.headers) allow = allow || (k == "Allow" && v == "GET");
+  EXPECT_TRUE(allow);
+  expectError(send("PATCH", "/api/signs/1", "{}"), 405, "allowed: GET, PUT, DELETE");
+  expectError(send("GET", "/api/pose"), 405, "allowed: POST");
+}
+
+TEST_F(StudioApi, BodiesOverTheGlobalCapAreRefusedBeforeTheHandler) {
+  StudioSettings small;
+  small.max_body_bytes = 1024;
+  startServer({}, small);
+  const std::string big(4096, 'x');
+  Reply r = send("POST", "/api/import?format=csv", big, "text/csv");
+  expectError(r, 413);
+  EXPECT_EQ(lexicon_->signCount().value(), 0);
+}
+
+TEST_F(StudioApi, OnlyRequestsAddressedToLocalhostAreAnswered) {
+  httplib::Client c = client();
+  httplib::Result r = c.Get("/api/health", {{"Host", "attacker.example:8080"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 403);
+  EXPECT_NE(r->body.find("localhost"), std::string::npos);
+  httplib::Result ok = c.Get("/api/health", {{"Host", "localhost:1234"}});
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+}
+
+TEST_F(StudioApi, ServesThePageAndRefusesPathsOutsideTheWebRoot) {
+  Reply index = send("GET", "/");
+  EXPECT_TRUE(index.status == 200 || index.status == 503) << index.status;
+  EXPECT_EQ(index.content_type, "text/html; charset=utf-8");
+
+  std::filesystem::create_directories(dir_.path() / "web");
+  std::ofstream(dir_.path() / "web" / "index.html") << "<p>dev page</p>";
+  std::ofstream(dir_.path() / "secret.txt") << "secret";
+  StudioSettings dev;
+  dev.web_root = (dir_.path() / "web").string();
+  startServer({}, dev);
+  Reply page = send("GET", "/");
+  EXPECT_EQ(page.status, 200);
+  EXPECT_EQ(page.text, "<p>dev page</p>");
+  expectError(send("GET", "/../secret.txt"), 404);
+  expectError(send("GET", "/%2e%2e/secret.txt"), 404);
+}
+
+TEST_F(StudioApi, DatabaseErrorsAre5xxAndLeaveNothingHalfWritten) {
+  // Another program holds the write lock longer than the busy timeout.
+  sqlite3* other = nullptr;
+  sqlite3_open(dir_.file("lex.sqlite").c_str(), &other);
+  ASSERT_EQ(sqlite3_exec(other, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  expectError(post("/api/signs", signBody("WAITING")), 503, "lock");
+  EXPECT_EQ(send("GET", "/api/signs").status, 200) << "reads go on beside the writer";
+  sqlite3_exec(other, "ROLLBACK", nullptr, nullptr, nullptr);
+  EXPECT_EQ(lexicon_->signCount().value(), 0);
+
+  // A row another program broke: 500 naming the row, other signs unaffected.
+  ASSERT_EQ(post("/api/signs", signBody("GOOD")).status, 201);
+  ASSERT_EQ(sqlite3_exec(other,
+                         "INSERT INTO signs (id, created_at) VALUES (2, 'x');"
+                         "INSERT INTO revisions (sign_id, number, created_at, gloss, dominant) "
+                         "VALUES (2, 1, 'x', 'BROKEN', '{\"thumb\": 7}')",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(other);
+  expectError(send("GET", "/api/signs/2"), 500, "column dominant: thumb: expected an object");
+  EXPECT_EQ(send("GET", "/api/signs/1").status, 200);
+}
+
+TEST_F(StudioApi, ManyClientsAtOnce) {
+  constexpr int kClients = 8;
+  constexpr int kEach = 10;
+  std::atomic<int> created{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kClients; ++t)
+    threads.emplace_back([&, t] {
+      httplib::Client c = client();
+      for (int i = 0; i < kEach; ++i) {
+        json body = signBody("C" + std::to_string(t) + "-" + std::to_string(i));
+        httplib::Result r = c.Post("/api/signs", body.dump(), "application/json");
+        if (r && r->status == 201) ++created;
+        httplib::Result list = c.Get("/api/signs?q=c");
+        EXPECT_TRUE(list && list->status == 200);
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(created.load(), kClients * kEach);
+  EXPECT_EQ(lexicon_->signCount().value(), kClients * kEach);
+}
+
+TEST(StudioSeed, SeedsAnEmptyLexiconOnceWithEveryLibraryShape) {
+  TempDir dir;
+  Lexicon l = Lexicon::open({.path = dir.file("lex.sqlite")}).value();
+  LexiconResult<int> n = seedLexicon(l, testLibrary());
+  ASSERT_TRUE(n.ok()) << n.error();
+  EXPECT_EQ(n.value(), 2);
+  LexiconResult<std::vector<Revision>> s = l.findByGloss({.text = "S"});
+  ASSERT_TRUE(s.ok());
+  ASSERT_FALSE(s.value().empty());
+  EXPECT_EQ(s.value().front().content.dominant.controls, fist());
+  EXPECT_EQ(seedLexicon(l, testLibrary()).value(), 0) << "never twice";
+  EXPECT_EQ(l.signCount().value(), 2);
+}
+
+TEST(StudioServerStart, ATakenPortIsAClearError) {
+  TempDir dir;
+  Lexicon l = Lexicon::open({.path = dir.file("lex.sqlite")}).value();
+  StudioServer first(l, {.port = 0});
+  ASSERT_TRUE(first.start().ok());
+  StudioServer second(l, {.port = first.port()});
+  Status s = second.start();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find(std::to_string(first.port())), std::string::npos) << s.error();
+  EXPECT_EQ(first.url(), "http://127.0.0.1:" + std::to_string(first.port()) + "/");
+}
+
+}  // namespace
+}  // namespace handshape
