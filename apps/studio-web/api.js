@@ -1,0 +1,32 @@
+// The studio's JSON API (docs/studio.md): every call returns the parsed body
+// or throws an Error carrying the server's message.
+async function call(method, path, body) {
+  const options = { method, headers: {} };
+  if (body !== undefined) {
+    options.headers['Content-Type'] = 'application/json';
+    options.body = JSON.stringify(body);
+  }
+  const res = await fetch(path, options);
+  const text = await res.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch { data = null; }
+  if (!res.ok) {
+    const err = new Error((data && data.error) || `${method} ${path}: HTTP ${res.status}`);
+    err.status = res.status;
+    throw err;
+  }
+  return data;
+}
+
+export const api = {
+  health: () => call('GET', '/api/health'),
+  library: () => call('GET', '/api/library'),
+  pose: shape => call('POST', '/api/pose', shape),
+  listSigns: (q, limit = 50) => call('GET', `/api/signs?q=${encodeURIComponent(q)}&limit=${limit}`),
+  sign: id => call('GET', `/api/signs/${id}`),
+  createSign: content => call('POST', '/api/signs', content),
+  reviseSign: (id, content) => call('PUT', `/api/signs/${id}`, content),
+  history: id => call('GET', `/api/signs/${id}/revisions`),
+  restore: (id, n, transcriber) => call('POST', `/api/signs/${id}/revisions/${n}/restore`, { transcriber }),
+  nearSigns: (shape, limit = 10) => call('POST', '/api/search/handshape', { handshape: shape, limit }),
+};

@@ -1,0 +1,145 @@
+// The 3D view: the 16 bodies of the model drawn as capsules (and the palm as
+// a rounded slab) sized from the model's widths, each placed by the body
+// transform the WebAssembly model computes. Renders on demand: one frame per
+// change, none while nothing moves.
+//
+// Frames: the model's palm frame (x out of the palm, y toward the thumb, z
+// toward the fingers, mm) is the world frame; the camera's up is +z, so the
+// fingers point up on screen.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+// Landmark pairs spanning each body (MediaPipe order), body order of the model.
+const SPANS = [null, [1, 2], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [9, 10], [10, 11], [11, 12],
+               [13, 14], [14, 15], [15, 16], [17, 18], [18, 19], [19, 20]];
+
+// Capsule radii (mm). Fingers: half the model's width at the PIP (proximal),
+// at the DIP (middle), and 0.43 of the DIP width (distal; Sancho-Bru's distal
+// to middle phalanx breadth/depth ratio). Thumb: fractions of hand breadth
+// from the same source (docs/studio.md).
+function radii(info) {
+  const hb = info.hand_breadth;
+  const r = [0, 0.125 * hb, 0.1145 * hb, 0.106 * hb];
+  for (const f of ['index', 'middle', 'ring', 'pinky']) {
+    const g = info.fingers[f];
+    r.push(g.width_pip / 2, g.width_dip / 2, 0.43 * g.width_dip);
+  }
+  return r;
+}
+
+export class HandView {
+  constructor(holder, model) {
+    this.model = model;
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.setClearColor(0xf2f1ee);
+    holder.appendChild(this.renderer.domElement);
+    this.holder = holder;
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(35, 1, 5, 5000);
+    this.camera.up.set(0, 0, 1);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8170, 1.6));
+    const key = new THREE.DirectionalLight(0xffffff, 1.8);
+    key.position.set(300, 150, 400);
+    this.scene.add(key);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.target.set(0, 0, 85);
+    this.controls.addEventListener('change', () => this.requestRender());
+    this.frameListeners = [];
+    this.pending = false;
+    this.frames = 0;
+    this.buildHand();
+    new ResizeObserver(() => this.resize()).observe(holder);
+    this.resize();
+    this.setView('signer');
+  }
+
+  buildHand() {
+    const info = this.model.info;
+    const neutral = this.model.pose(info.controls.map(c => c.neutral), false);
+    const lm = i => new THREE.Vector3(neutral.landmarks[3 * i], neutral.landmarks[3 * i + 1], neutral.landmarks[3 * i + 2]);
+    const skin = new THREE.MeshStandardMaterial({ color: 0xd9a27e, roughness: 0.65 });
+    const r = radii(info);
+    this.bodies = [];
+    for (let b = 0; b < this.model.bodyCount; ++b) {
+      const group = new THREE.Group();
+      group.matrixAutoUpdate = false;
+      let mesh;
+      if (b === 0) {
+        // Palm: a slab from the wrist to the knuckles, as wide as the MCP row
+        // plus a finger, in the palm frame.
+        const mcps = [5, 9, 13, 17].map(lm);
+        const ys = mcps.map(p => p.y), zs = mcps.map(p => p.z);
+        const width = Math.max(...ys) - Math.min(...ys) + 2 * r[4];
+        const length = Math.max(...zs);
+        const thick = 0.3 * info.hand_breadth;
+        const geo = new THREE.CapsuleGeometry(thick / 2, length - thick, 6, 16);
+        geo.rotateX(Math.PI / 2);
+        geo.scale(1, width / thick, 1);
+        geo.translate(-thick * 0.15, (Math.max(...ys) + Math.min(...ys)) / 2, length / 2);
+        mesh = new THREE.Mesh(geo, skin);
+      } else {
+        const [a, c] = SPANS[b];
+        const len = lm(a).distanceTo(lm(c));
+        const rad = r[b];
+        const geo = new THREE.CapsuleGeometry(rad, Math.max(len - rad, 0.1), 6, 16);
+        geo.rotateX(Math.PI / 2);  // three's capsule runs along y; the bones along z
+        geo.translate(0, 0, len / 2 - rad / 2);
+        mesh = new THREE.Mesh(geo, skin);
+      }
+      mesh.name = info.body_names[b];
+      group.add(mesh);
+      this.scene.add(group);
+      this.bodies.push({ group, mesh });
+    }
+  }
+
+  /// Places every body from the model's output (16 × position + quaternion
+  /// w, x, y, z). A left hand's bodies are mirrored by the model; the palm's
+  /// off-centre slab is mirrored here to match.
+  setPose(bodies, left) {
+    const q = new THREE.Quaternion(), p = new THREE.Vector3(), s = new THREE.Vector3(1, 1, 1);
+    for (let b = 0; b < this.bodies.length; ++b) {
+      const o = 7 * b;
+      p.set(bodies[o], bodies[o + 1], bodies[o + 2]);
+      q.set(bodies[o + 4], bodies[o + 5], bodies[o + 6], bodies[o + 3]);
+      this.bodies[b].group.matrix.compose(p, q, s);
+      this.bodies[b].group.matrixWorldNeedsUpdate = true;
+    }
+    this.bodies[0].mesh.scale.y = left ? -1 : 1;
+    this.requestRender();
+  }
+
+  setView(name) {
+    const d = 520, t = this.controls.target;
+    const dirs = { signer: [1, 0.35, 0.25], palm: [1, 0, 0], side: [0, 1, 0.05], top: [0.05, 0, 1] };
+    const v = new THREE.Vector3(...(dirs[name] || dirs.signer)).normalize().multiplyScalar(d);
+    this.camera.up.set(...(name === 'top' ? [-1, 0, 0] : [0, 0, 1]));
+    this.camera.position.copy(t).add(v);
+    this.camera.lookAt(t);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  resize() {
+    const w = Math.max(this.holder.clientWidth, 1), h = Math.max(this.holder.clientHeight, 1);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.requestRender();
+  }
+
+  requestRender() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => {
+      this.pending = false;
+      this.renderer.render(this.scene, this.camera);
+      ++this.frames;
+      for (const f of this.frameListeners) f(this.renderer);
+    });
+  }
+
+  /// Calls f(renderer) after each rendered frame (tests, the latency benchmark).
+  onFrame(f) { this.frameListeners.push(f); }
+}

@@ -1,0 +1,98 @@
+// The studio's WebAssembly model against the native CLI: for random poses
+// (inside and beyond the control ranges, both hands), every landmark and body
+// transform must agree to 1e-9 mm (quaternions to 1e-12, up to sign), and the
+// clamps must be the same. Run by CTest:
+//   node wasm_matches_native.mjs <handshape CLI> <dir with handshape_model.js>
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+import { pathToFileURL } from 'node:url';
+
+const [cli, wasmDir] = process.argv.slice(2);
+if (!cli || !wasmDir) {
+  console.error('usage: node wasm_matches_native.mjs <handshape CLI> <wasm dir>');
+  process.exit(2);
+}
+// Emscripten 3.1.6's ES module output reaches for CommonJS's require and
+// __dirname when it runs in Node; give it both.
+globalThis.require = createRequire(import.meta.url);
+globalThis.__dirname = path.resolve(wasmDir);
+const { default: createHandshapeModel } = await import(
+  pathToFileURL(path.join(wasmDir, 'handshape_model.js')).href);
+// Node's fetch cannot read file: URLs, so hand the module its bytes.
+const M = await createHandshapeModel({
+  wasmBinary: fs.readFileSync(path.join(wasmDir, 'handshape_model.wasm')),
+});
+
+const model = JSON.parse(M.UTF8ToString(M._hs_model_json()));
+const controls = model.controls;  // [{name, min, max, neutral}] in Control order
+const bodyCount = M._hs_body_count();
+const landmarkCount = M._hs_landmark_count();
+const inBuf = M._malloc(8 * 16), bodyBuf = M._malloc(8 * 7 * bodyCount);
+const lmBuf = M._malloc(8 * 3 * landmarkCount), clampBuf = M._malloc(8 * 3 * 16);
+
+function wasmPose(values, left) {
+  M.HEAPF64.set(values, inBuf / 8);
+  const n = M._hs_pose(inBuf, left ? 1 : 0, bodyBuf, lmBuf, clampBuf);
+  const h = M.HEAPF64;  // re-read: memory may have grown
+  return {
+    bodies: Array.from(h.subarray(bodyBuf / 8, bodyBuf / 8 + 7 * bodyCount)),
+    landmarks: Array.from(h.subarray(lmBuf / 8, lmBuf / 8 + 3 * landmarkCount)),
+    clamps: Array.from(h.subarray(clampBuf / 8, clampBuf / 8 + 3 * n)),
+  };
+}
+
+// Seeded generator (mulberry32) so a failure can be replayed.
+let seed = 20261213;
+function random() {
+  seed = (seed + 0x6D2B79F5) | 0;
+  let t = Math.imul(seed ^ (seed >>> 15), 1 | seed);
+  t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+  return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+}
+
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-wasm-'));
+const poses = 40;
+let worst = 0, worstQ = 0, failures = 0;
+for (let p = 0; p < poses; ++p) {
+  // 10% beyond each end of the range, so clamping is exercised too.
+  const values = controls.map(c => {
+    const span = c.max - c.min;
+    return c.min - 0.1 * span + random() * 1.2 * span;
+  });
+  const left = p % 2 === 1;
+  const shape = { format: 'handshape/1', hand: left ? 'left' : 'right' };
+  controls.forEach((c, i) => {
+    const [digit, field] = c.name.split('.');
+    (shape[digit] ??= {})[field] = values[i];
+  });
+  const file = path.join(tmp, `pose${p}.json`);
+  fs.writeFileSync(file, JSON.stringify(shape));
+  const native = JSON.parse(execFileSync(cli, ['pose', '--compact', file], { stdio: ['ignore', 'pipe', 'ignore'] }));
+  const w = wasmPose(values, left);
+  for (let l = 0; l < landmarkCount; ++l)
+    for (let k = 0; k < 3; ++k)
+      worst = Math.max(worst, Math.abs(native.landmarks[l][k] - w.landmarks[3 * l + k]));
+  native.bodies.forEach((b, i) => {
+    for (let k = 0; k < 3; ++k) worst = Math.max(worst, Math.abs(b.position[k] - w.bodies[7 * i + k]));
+    const q = b.quaternion_wxyz, s = Math.sign(q[0] * w.bodies[7 * i + 3] + q[1] * w.bodies[7 * i + 4] +
+                                               q[2] * w.bodies[7 * i + 5] + q[3] * w.bodies[7 * i + 6]) || 1;
+    for (let k = 0; k < 4; ++k) worstQ = Math.max(worstQ, Math.abs(q[k] - s * w.bodies[7 * i + 3 + k]));
+  });
+  const nativeClamps = native.clamped.map(c => c.control).join(',');
+  const wasmClamps = [];
+  for (let k = 0; k < w.clamps.length; k += 3) wasmClamps.push(controls[w.clamps[k]].name);
+  if (nativeClamps !== wasmClamps.join(',')) {
+    console.error(`pose ${p}: clamps differ: native [${nativeClamps}] wasm [${wasmClamps}]`);
+    ++failures;
+  }
+}
+fs.rmSync(tmp, { recursive: true, force: true });
+console.log(`${poses} poses: largest position difference ${worst.toExponential(2)} mm, ` +
+            `largest quaternion difference ${worstQ.toExponential(2)}`);
+if (worst > 1e-9) { console.error('positions differ by more than 1e-9 mm'); ++failures; }
+if (worstQ > 1e-12) { console.error('quaternions differ by more than 1e-12'); ++failures; }
+console.log(failures ? `0 passed, 1 failed` : `1 passed, 0 failed`);
+process.exit(failures ? 1 : 0);
