@@ -25,9 +25,14 @@ using nlohmann::json;
 
 // ---- responses ----------------------------------------------------------------
 
+// "; charset=utf-8" also keeps cpp-httplib from brotli-compressing the body at
+// its slowest setting (web_mime.cpp), which would cost more than it saves on
+// loopback.
+constexpr const char* kJsonType = "application/json; charset=utf-8";
+
 void sendJson(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(body.dump(), kJsonType);
 }
 
 void sendError(httplib::Response& res, int status, const std::string& message,
@@ -554,7 +559,7 @@ struct StudioServer::Impl {
       res.status = 200;
       res.set_header("Content-Disposition", "attachment; filename=\"lexicon." + format + "\"");
       if (format == "json")
-        res.set_content(lexiconToJson(all.value()).dump(1), "application/json");
+        res.set_content(lexiconToJson(all.value()).dump(1), kJsonType);
       else
         res.set_content(lexiconToCsv(all.value()), "text/csv; charset=utf-8");
     });

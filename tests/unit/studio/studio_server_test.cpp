@@ -7,6 +7,7 @@
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/lexicon/lexicon_exchange.h"
 #include "handshape/model/hand_model.h"
+#include "handshape/studio/web_assets.h"
 
 #include <gtest/gtest.h>
 
@@ -379,6 +380,19 @@ TEST_F(StudioApi, ServesThePageAndRefusesPathsOutsideTheWebRoot) {
   Reply index = send("GET", "/");
   EXPECT_TRUE(index.status == 200 || index.status == 503) << index.status;
   EXPECT_EQ(index.content_type, "text/html; charset=utf-8");
+  // Scripts go out uncompressed even to a browser that accepts brotli
+  // (cpp-httplib's brotli takes seconds on three.js; web_mime.cpp).
+  for (const auto& asset : embeddedWebAssets()) {
+    if (!asset.path.ends_with(".js")) continue;
+    httplib::Client c = client();
+    httplib::Result js = c.Get(std::string(asset.path), {{"Accept-Encoding", "br, gzip"}});
+    ASSERT_TRUE(js);
+    EXPECT_EQ(js->status, 200);
+    EXPECT_EQ(js->get_header_value("Content-Type"), "application/javascript; charset=utf-8");
+    EXPECT_FALSE(js->has_header("Content-Encoding")) << asset.path;
+    EXPECT_EQ(js->body.size(), asset.data.size());
+  }
+  EXPECT_EQ(mimeType("/wasm/handshape_model.wasm"), "application/wasm");
 
   std::filesystem::create_directories(dir_.path() / "web");
   std::ofstream(dir_.path() / "web" / "index.html") << "<p>dev page</p>";

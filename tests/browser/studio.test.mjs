@@ -1,0 +1,185 @@
+// Browser tests of the transcription studio, in headless Chromium:
+//   node --test studio.test.mjs   (HANDSHAPE_CLI names the built binary)
+// Each flow is what a transcriber does: load the page, move a slider and see
+// the hand change, start from a library handshape, save a sign, reload and
+// find it, restore an older revision, restart the studio and find it again.
+import assert from 'node:assert/strict';
+import { after, before, describe, test } from 'node:test';
+
+import { launchBrowser, openStudio, startStudio } from './browser.mjs';
+
+const CLI = process.env.HANDSHAPE_CLI;
+if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
+
+// A fraction of the canvas pixels that differ between two PNG screenshots,
+// decoded in the page (no image library needed in Node).
+async function differingFraction(page, a, b) {
+  return page.evaluate(async ([a64, b64]) => {
+    const decode = async s => {
+      const bytes = Uint8Array.from(atob(s), c => c.charCodeAt(0));
+      const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+      const c = new OffscreenCanvas(bmp.width, bmp.height);
+      const g = c.getContext('2d');
+      g.drawImage(bmp, 0, 0);
+      return g.getImageData(0, 0, bmp.width, bmp.height).data;
+    };
+    const [x, y] = await Promise.all([decode(a64), decode(b64)]);
+    if (x.length !== y.length) return 1;
+    let diff = 0;
+    for (let i = 0; i < x.length; i += 4)
+      if (Math.abs(x[i] - y[i]) + Math.abs(x[i + 1] - y[i + 1]) + Math.abs(x[i + 2] - y[i + 2]) > 24) ++diff;
+    return diff / (x.length / 4);
+  }, [a.toString('base64'), b.toString('base64')]);
+}
+
+// Waits for the frame after the last change, then screenshots the 3D view.
+async function shot(page) {
+  await page.evaluate(() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r))));
+  return page.locator('#canvas-holder canvas').screenshot();
+}
+
+async function controlValue(page, name) {
+  const [d, k] = name.split('.');
+  return Number(await page.inputValue(`#num-${d}-${k}`));
+}
+
+async function typeControl(page, name, value) {
+  const [d, k] = name.split('.');
+  await page.fill(`#num-${d}-${k}`, String(value));
+  await page.press(`#num-${d}-${k}`, 'Enter');
+}
+
+// ASL "M": thumb under the index, middle and ring fingers, which drape over
+// it; pinky closed. A starting point typed as a transcriber would.
+const M_SHAPE = {
+  'thumb.spread': 40, 'thumb.bend': 90, 'thumb.mcp': 30, 'thumb.ip': 10,
+  'index.bend': 95, 'index.hook': 40, 'middle.bend': 95, 'middle.hook': 40,
+  'ring.bend': 95, 'ring.hook': 40, 'pinky.bend': 150, 'pinky.hook': 100,
+};
+
+describe('handshape studio in the browser', () => {
+  let studio, browser;
+  before(async () => {
+    studio = await startStudio(CLI);
+    browser = await launchBrowser();
+  });
+  after(async () => {
+    await browser?.close();
+    await studio?.stop();
+  });
+
+  test('loads the page with the model, the 16 controls and a rendered hand', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    assert.equal(await page.locator('#controls input[type=range]').count(), 16);
+    for (const label of ['Spread', 'Bend', 'Hook', 'MCP', 'IP'])
+      assert.ok(await page.locator(`#controls label:text-is("${label}")`).count() > 0, label);
+    assert.equal(await controlValue(page, 'thumb.spread'), 10, 'neutral thumb spread');
+    const frames = await page.evaluate(async () => (await window.studio).view.frames);
+    assert.ok(frames >= 1);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('moving a slider changes the hand; undo brings the same picture back', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    const before = await shot(page);
+    // Keyboard: focus the index finger's Bend slider and press End (its maximum).
+    await page.focus('#ctl-index-bend');
+    await page.keyboard.press('End');
+    assert.equal(await controlValue(page, 'index.bend'), 210);
+    const bent = await shot(page);
+    const changed = await differingFraction(page, before, bent);
+    assert.ok(changed > 0.005, `only ${(changed * 100).toFixed(2)}% of the view changed`);
+    await page.keyboard.press('ArrowLeft');
+    assert.equal(await controlValue(page, 'index.bend'), 209.5, 'arrow keys step the slider');
+    await page.click('#undo');
+    await page.click('#undo');
+    assert.equal(await controlValue(page, 'index.bend'), 0);
+    const back = await shot(page);
+    assert.ok(await differingFraction(page, before, back) < 0.0005, 'undo restores the picture');
+    await page.click('#redo');
+    assert.equal(await controlValue(page, 'index.bend'), 210);
+    // Typing a value out of range: the model clamps it and says so.
+    await typeControl(page, 'thumb.ip', 200);
+    await page.waitForFunction(() => document.getElementById('clamps').textContent.includes('thumb.ip'));
+    assert.match(await page.textContent('#clamps'), /thumb\.ip 200° → 80°/);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('the left hand is the mirror image, and camera presets move the view', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    const right = await shot(page);
+    await page.check('input[name=hand][value=left]');
+    const left = await shot(page);
+    assert.ok(await differingFraction(page, right, left) > 0.005);
+    await page.click('[data-view=side]');
+    const side = await shot(page);
+    assert.ok(await differingFraction(page, left, side) > 0.005);
+    await page.close();
+  });
+
+  test('picking a library handshape sets every control', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    const neutral = await shot(page);
+    await typeControl(page, 'middle.hook', 90);
+    await page.click('#spread-all');
+    assert.equal(await controlValue(page, 'pinky.spread'), 25);
+    await page.fill('#library-search', 'neut');
+    await page.click('[data-library=neutral]');
+    assert.equal(await controlValue(page, 'middle.hook'), 0);
+    assert.equal(await controlValue(page, 'pinky.spread'), 0);
+    assert.ok(await differingFraction(page, neutral, await shot(page)) < 0.0005);
+    await page.close();
+  });
+
+  test('save a sign, reload, find it, restore an older revision, restart and find it', async () => {
+    let page = await openStudio(browser.context, studio.url);
+    for (const [name, value] of Object.entries(M_SHAPE)) await typeControl(page, name, value);
+    await page.fill('#gloss', 'M-TEST');
+    await page.fill('#notes', 'fingerspelled M');
+    await page.fill('#transcriber', 'browser test');
+    await page.click('#save');
+    await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Saved'));
+    assert.match(await page.textContent('#status'), /Saved M-TEST, revision 1/);
+
+    // Reload: the page starts neutral; find the sign by gloss and open it.
+    await page.reload();
+    page = await openStudio(browser.context, studio.url);
+    assert.equal(await controlValue(page, 'index.bend'), 0);
+    await page.fill('#sign-search', 'm-te');
+    await page.locator('#sign-results li', { hasText: 'M-TEST' }).getByRole('button', { name: 'Open' }).click();
+    await page.waitForFunction(() => document.getElementById('status').textContent === 'Opened M-TEST');
+    for (const [name, value] of Object.entries(M_SHAPE)) assert.equal(await controlValue(page, name), value, name);
+    assert.equal(await page.inputValue('#notes'), 'fingerspelled M');
+
+    // A second revision with the pinky open, then restore the first.
+    await typeControl(page, 'pinky.bend', 0);
+    await typeControl(page, 'pinky.hook', 0);
+    await page.click('#save');
+    await page.waitForFunction(() => document.getElementById('status').textContent.includes('revision 2'));
+    await page.locator('#history li[data-revision="1"]').getByRole('button', { name: 'Restore' }).click();
+    await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Restored revision 1'));
+    assert.equal(await controlValue(page, 'pinky.bend'), 150);
+    assert.match(await page.textContent('#history li[data-revision="3"]'), /restores r1/);
+    assert.equal(await page.locator('#history li').count(), 3);
+
+    // Find it by its handshape too: the nearest sign is itself, 0 mm away.
+    await page.click('#find-by-shape');
+    await page.waitForSelector('#sign-results li[data-sign]');
+    assert.match(await page.textContent('#sign-results li:first-child'), /M-TEST.*0\.0 mm/);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+
+    // Restart the studio on the same lexicon file: the sign is still there.
+    await studio.stop();
+    studio = await startStudio(CLI, { db: studio.db, dir: studio.dir });
+    page = await openStudio(browser.context, studio.url);
+    await page.fill('#sign-search', 'M-TEST');
+    await page.locator('#sign-results li', { hasText: 'M-TEST' }).getByRole('button', { name: 'Open' }).click();
+    await page.waitForFunction(() => document.getElementById('status').textContent === 'Opened M-TEST');
+    assert.equal(await controlValue(page, 'pinky.bend'), 150);
+    assert.match(await page.textContent('#editing'), /revision 3/);
+    await page.close();
+  });
+});
