@@ -13,12 +13,16 @@
 
 #include "support/temp_dir.h"
 #include "support/tolerances.h"
+#include <arpa/inet.h>
 #include <atomic>
 #include <fstream>
 #include <httplib.h>
+#include <netinet/in.h>
 #include <sqlite3.h>
 #include <string>
+#include <sys/socket.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 namespace handshape {
@@ -353,6 +357,46 @@ TEST_F(StudioApi, MalformedOversizedUnknownAndWrongMethodRequestsGetJsonErrors) 
   EXPECT_TRUE(allow);
   expectError(send("PATCH", "/api/signs/1", "{}"), 405, "allowed: GET, PUT, DELETE");
   expectError(send("GET", "/api/pose"), 405, "allowed: POST");
+}
+
+// Sends raw bytes and returns the whole reply, for requests no client library
+// would send.
+std::string rawExchange(int port, const std::string& request) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string reply;
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+    (void)!write(fd, request.data(), request.size());
+    // The server closes the connection after an error reply; a timeout
+    // bounds the read if it did not.
+    timeval timeout{2, 0};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    char buffer[4096];
+    // Read until the headers and Content-Length bytes of body have arrived.
+    for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) {
+      reply.append(buffer, static_cast<std::size_t>(n));
+      const auto end = reply.find("\r\n\r\n");
+      const auto length = reply.find("Content-Length: ");
+      if (end == std::string::npos || length == std::string::npos) continue;
+      if (reply.size() >= end + 4 + std::stoul(reply.substr(length + 16))) break;
+    }
+  }
+  close(fd);
+  return reply;
+}
+
+TEST_F(StudioApi, GarbledRequestsAndHugeUrisGetJsonErrors) {
+  const std::string garbled = rawExchange(server_->port(), "NOT HTTP AT ALL\r\n\r\n");
+  EXPECT_TRUE(garbled.starts_with("HTTP/1.1 400")) << garbled;
+  EXPECT_NE(garbled.find("{\"error\""), std::string::npos) << garbled;
+  const std::string long_uri =
+      rawExchange(server_->port(), "GET /api/signs?q=" + std::string(20000, 'a') +
+                                       " HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n");
+  EXPECT_TRUE(long_uri.starts_with("HTTP/1.1 414")) << long_uri.substr(0, 200);
+  EXPECT_NE(long_uri.find("{\"error\""), std::string::npos);
 }
 
 TEST_F(StudioApi, BodiesOverTheGlobalCapAreRefusedBeforeTheHandler) {
