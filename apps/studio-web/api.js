@@ -1,8 +1,11 @@
 // The studio's JSON API (docs/studio.md): every call returns the parsed body
 // or throws an Error carrying the server's message.
-async function call(method, path, body) {
+async function call(method, path, body, rawType) {
   const options = { method, headers: {} };
-  if (body !== undefined) {
+  if (rawType) {
+    options.headers['Content-Type'] = rawType;
+    options.body = body;
+  } else if (body !== undefined) {
     options.headers['Content-Type'] = 'application/json';
     options.body = JSON.stringify(body);
   }
@@ -13,6 +16,7 @@ async function call(method, path, body) {
   if (!res.ok) {
     const err = new Error((data && data.error) || `${method} ${path}: HTTP ${res.status}`);
     err.status = res.status;
+    err.problems = (data && data.problems) || [];
     throw err;
   }
   return data;
@@ -28,5 +32,7 @@ export const api = {
   reviseSign: (id, content) => call('PUT', `/api/signs/${id}`, content),
   history: id => call('GET', `/api/signs/${id}/revisions`),
   restore: (id, n, transcriber) => call('POST', `/api/signs/${id}/revisions/${n}/restore`, { transcriber }),
+  importLexicon: (text, format) =>
+    call('POST', `/api/import?format=${format}`, text, format === 'csv' ? 'text/csv' : 'application/json'),
   nearSigns: (shape, limit = 10) => call('POST', '/api/search/handshape', { handshape: shape, limit }),
 };

@@ -112,6 +112,7 @@ class Studio {
       searchTimer = setTimeout(() => this.searchGloss(), 150);
     });
     $('find-by-shape').onclick = () => this.searchShape();
+    $('import-file').addEventListener('change', () => this.importFile());
     $('transcriber').value = localStorage.getItem('handshape.transcriber') || '';
     $('transcriber').addEventListener('change', () => localStorage.setItem('handshape.transcriber', $('transcriber').value));
   }
@@ -324,6 +325,21 @@ class Studio {
     try { this.renderResults((await api.nearSigns(this.handshape(), 10)).signs, true); }
     catch (e) { setStatus(e.message, true); }
   }
+  async importFile() {
+    const file = $('import-file').files[0];
+    if (!file) return;
+    const format = file.name.toLowerCase().endsWith('.csv') ? 'csv' : 'json';
+    const report = $('import-report');
+    try {
+      const r = await api.importLexicon(await file.text(), format);
+      report.textContent = `Imported ${r.imported_signs} signs (${r.imported_revisions} revisions) from ${file.name}`;
+    } catch (e) {
+      report.innerHTML = `<span class="warn">${escapeHtml(e.message)}</span>` +
+        (e.problems.length ? '<ul>' + e.problems.map(p => `<li>${escapeHtml(p)}</li>`).join('') + '</ul>' : '');
+    }
+    $('import-file').value = '';
+  }
+
   async loadHistory() {
     const ul = $('history');
     ul.innerHTML = '';

@@ -171,12 +171,28 @@ describe('handshape studio in the browser', () => {
     assert.deepEqual(page.errors, []);
     await page.close();
 
+    // Export the lexicon as CSV and import it back through the page: the
+    // sign and its three revisions come in as a new sign.
+    page = await openStudio(browser.context, studio.url);
+    const csv = await page.evaluate(async () => (await fetch('/api/export?format=csv')).text());
+    assert.match(csv, /^sign,revision,created_at/);
+    await page.setInputFiles('#import-file', { name: 'lexicon.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
+    await page.waitForFunction(() => document.getElementById('import-report').textContent.startsWith('Imported'));
+    assert.match(await page.textContent('#import-report'), /Imported 1 signs \(3 revisions\)/);
+    await page.setInputFiles('#import-file', { name: 'bad.csv', mimeType: 'text/csv',
+                                               buffer: Buffer.from('sign,revision,glos\n') });
+    await page.waitForFunction(() => document.getElementById('import-report').textContent.includes('nothing was imported'));
+    assert.match(await page.textContent('#import-report'), /unknown column 'glos'/);
+    await page.close();
+
     // Restart the studio on the same lexicon file: the sign is still there.
     await studio.stop();
     studio = await startStudio(CLI, { db: studio.db, dir: studio.dir });
     page = await openStudio(browser.context, studio.url);
     await page.fill('#sign-search', 'M-TEST');
-    await page.locator('#sign-results li', { hasText: 'M-TEST' }).getByRole('button', { name: 'Open' }).click();
+    await page.waitForFunction(() => document.querySelectorAll('#sign-results li[data-sign]').length === 2);
+    // The original (sign 1) and its imported copy, in sign order.
+    await page.locator('#sign-results li[data-sign="1"]').getByRole('button', { name: 'Open' }).click();
     await page.waitForFunction(() => document.getElementById('status').textContent === 'Opened M-TEST');
     assert.equal(await controlValue(page, 'pinky.bend'), 150);
     assert.match(await page.textContent('#editing'), /revision 3/);
