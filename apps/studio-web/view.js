@@ -111,7 +111,7 @@ export class HandView {
   }
 
   setView(name) {
-    const d = 520, t = this.controls.target;
+    const d = 400, t = this.controls.target;
     const dirs = { signer: [1, 0.35, 0.25], palm: [1, 0, 0], side: [0, 1, 0.05], top: [0.05, 0, 1] };
     const v = new THREE.Vector3(...(dirs[name] || dirs.signer)).normalize().multiplyScalar(d);
     this.camera.up.set(...(name === 'top' ? [-1, 0, 0] : [0, 0, 1]));
