@@ -15,6 +15,7 @@ debian_packages=(
   chromium                          # the studio's browser tests (headless)
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
+  libgl-dev libopengl-dev            # find_package(mujoco) requires OpenGL (FindOpenGL)
 )
 
 missing=()

@@ -1,20 +1,27 @@
 #pragma once
-// Seeded random handshapes for property tests, shared by every test module.
+// Seeded random handshapes for tests and benchmarks: every control drawn
+// uniformly over its range, optionally widened on both sides so that some
+// controls fall beyond their limits (and get clamped).
+
 #include "handshape/controls/controls.h"
+#include "handshape/model/joint_limits.h"
 
 #include <random>
 
 namespace handshape::testing {
 
-/// Uniform controls over each control's range, widened by `overshoot` × span
-/// at both ends (0.2 = 20% beyond each limit, to exercise clamping).
-inline HandshapeControls randomControls(std::mt19937& rng, const JointLimits& limits,
-                                        double overshoot = 0.0) {
-  std::uniform_real_distribution<double> u(-overshoot, 1.0 + overshoot);
+/// Controls drawn uniformly over each control's range widened by `beyond`
+/// times its span on each side (0: within the limits; 0.25: about a third of
+/// the values of each control lie outside). Works with any standard engine.
+template <class RandomEngine>
+HandshapeControls randomControls(RandomEngine& rng, const JointLimits& limits,
+                                 double beyond = 0.0) {
   HandshapeControls c;
   for (int i = 0; i < kControlCount; ++i) {
-    const RangeDeg r = controlRange(limits, static_cast<Control>(i));
-    set(c, static_cast<Control>(i), r.min + u(rng) * r.span());
+    const auto id = static_cast<Control>(i);
+    const RangeDeg r = controlRange(limits, id);
+    std::uniform_real_distribution<double> u(r.min - beyond * r.span(), r.max + beyond * r.span());
+    set(c, id, u(rng));
   }
   return c;
 }
