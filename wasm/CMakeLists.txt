@@ -35,7 +35,8 @@ add_executable(handshape_model handshape_wasm.cpp ${model_sources})
 target_include_directories(handshape_model PRIVATE ${HANDSHAPE_ROOT}/include)
 target_include_directories(handshape_model SYSTEM PRIVATE ${HOST_EIGEN_DIR} ${CMAKE_BINARY_DIR}/host-include)
 handshape_set_warnings(handshape_model)
-target_compile_options(handshape_model PRIVATE -O2 -Wno-unknown-warning-option)
+target_compile_options(handshape_model PRIVATE -O2 -Wno-unknown-warning-option
+  -include ${CMAKE_CURRENT_SOURCE_DIR}/compat.h)
 # An ES module exporting a factory; memory may grow; the C ABI above plus
 # malloc/free and the string and heap helpers the page uses.
 target_link_options(handshape_model PRIVATE -O2
