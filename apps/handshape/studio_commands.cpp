@@ -4,6 +4,17 @@
 #include "handshape/studio/studio_server.h"
 
 #include "commands.h"
+
+// The handshape library module plugs into the studio when it is part of the
+// build (the picker, "nearest library handshape", finger collisions, the seed).
+#if __has_include("handshape/library/handshape_library.h")
+#include "handshape/library/collision.h"
+#include "handshape/library/contacts.h"
+#include "handshape/library/distance.h"
+#include "handshape/library/handshape_library.h"
+#include "handshape/model/hand_model.h"
+#define HANDSHAPE_STUDIO_HAS_LIBRARY 1
+#endif
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -16,21 +27,43 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onSignal(int) { g_stop = 1; }
 
-// The handshapes the page starts from. Until the handshape library lands on
-// this branch there is none; the page always offers the neutral hand.
-std::vector<LibraryShape> studioLibrary() { return {}; }
+// What the studio takes from the handshape library: its entries, its
+// distance (the mean landmark distance, palms aligned) and its collision
+// capsules (overlaps deeper than the touch tolerance). Without the library
+// the page offers only the neutral hand and says collisions are not checked.
+StudioHooks libraryHooks() {
+  StudioHooks hooks;
+#ifdef HANDSHAPE_STUDIO_HAS_LIBRARY
+  const HandshapeLibrary& library = HandshapeLibrary::builtin();
+  for (const LibraryEntry& e : library.entries())
+    hooks.library.push_back({e.id, e.displayName(), e.description, e.handshape});
+  hooks.library_metric = [](const HandshapeControls& a, const HandshapeControls& b) {
+    return handshapeDistance(HandModel::standard(), a, b).mean_mm;
+  };
+  hooks.collisions = [](const HandshapeControls& c) {
+    const double tolerance = ContactSettings{}.touch_tolerance_mm;
+    nlohmann::json out = nlohmann::json::array();
+    for (const Collision& o : overlaps(handCapsules(HandModel::standard(), c)))
+      if (o.depth_mm > tolerance)
+        out.push_back({{"a", name(o.a)}, {"b", name(o.b)}, {"depth_mm", o.depth_mm}});
+    return out;
+  };
+#endif
+  return hooks;
+}
 
 }  // namespace
 
 int runStudio(const StudioCommandSettings& settings) {
-  LexiconResult<Lexicon> lexicon = Lexicon::open({.path = settings.db});
+  StudioHooks hooks = libraryHooks();
+  // "Signs with this handshape" uses the same distance as the library.
+  LexiconResult<Lexicon> lexicon =
+      Lexicon::open({.path = settings.db, .metric = hooks.library_metric});
   if (!lexicon) {
     std::cerr << "Error loading " << settings.db << ": " << lexicon.error() << '\n';
     return kExitBadInput;
   }
   Lexicon lex = std::move(lexicon).value();
-  StudioHooks hooks;
-  hooks.library = studioLibrary();
   if (settings.seed) {
     LexiconResult<int> seeded = seedLexicon(lex, hooks.library);
     if (!seeded) {

@@ -130,6 +130,19 @@ describe('handshape studio in the browser', () => {
     assert.equal(await controlValue(page, 'middle.hook'), 0);
     assert.equal(await controlValue(page, 'pinky.spread'), 0);
     assert.ok(await differingFraction(page, neutral, await shot(page)) < 0.0005);
+    // Every library entry the build has is in the picker; picking one sets
+    // the controls to its handshape.
+    const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
+    await page.fill('#library-search', '');
+    assert.equal(await page.locator('#library-list button').count(), entries.length + 1);
+    if (entries.length) {
+      const e = entries[entries.length - 1];
+      await page.click(`[data-library="${e.id}"]`);
+      for (const [digit, fields] of Object.entries(e.handshape))
+        if (typeof fields === 'object')
+          for (const [k, v] of Object.entries(fields))
+            assert.equal(await controlValue(page, `${digit}.${k}`), Math.round(v * 10) / 10, `${e.id} ${digit}.${k}`);
+    }
     await page.close();
   });
 
@@ -142,6 +155,7 @@ describe('handshape studio in the browser', () => {
     await page.click('#save');
     await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Saved'));
     assert.match(await page.textContent('#status'), /Saved M-TEST, revision 1/);
+    const signId = (await page.textContent('#editing')).match(/#(\d+)/)[1];
 
     // Reload: the page starts neutral; find the sign by gloss and open it.
     await page.reload();
@@ -191,8 +205,8 @@ describe('handshape studio in the browser', () => {
     page = await openStudio(browser.context, studio.url);
     await page.fill('#sign-search', 'M-TEST');
     await page.waitForFunction(() => document.querySelectorAll('#sign-results li[data-sign]').length === 2);
-    // The original (sign 1) and its imported copy, in sign order.
-    await page.locator('#sign-results li[data-sign="1"]').getByRole('button', { name: 'Open' }).click();
+    // The original and its imported copy: open the original.
+    await page.locator(`#sign-results li[data-sign="${signId}"]`).getByRole('button', { name: 'Open' }).click();
     await page.waitForFunction(() => document.getElementById('status').textContent === 'Opened M-TEST');
     assert.equal(await controlValue(page, 'pinky.bend'), 150);
     assert.match(await page.textContent('#editing'), /revision 3/);
