@@ -261,6 +261,11 @@ struct StudioServer::Impl {
     if (!hooks.library_metric) hooks.library_metric = landmarkMeanDistanceMm;
     registerRoutes();
     server.set_payload_max_length(settings.max_body_bytes);
+    // A browser keeps up to six idle keep-alive connections, each holding a
+    // worker: enough workers for several pages at once, and idle
+    // connections released after two seconds.
+    server.new_task_queue = [n = settings.threads] { return new httplib::ThreadPool(n); };
+    server.set_keep_alive_timeout(2);
     // httplib's default also sets SO_REUSEPORT, which would let a second
     // studio bind the same port and silently share it; keep SO_REUSEADDR only
     // (restarting right after a stop still works).

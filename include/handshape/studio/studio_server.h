@@ -54,6 +54,9 @@ struct StudioSettings {
   std::size_t max_body_bytes = 32u << 20;
   /// Largest body for every other request (one sign, one pose). Larger: 413.
   std::size_t max_json_bytes = 256u << 10;
+  /// Worker threads answering requests (each open connection holds one while
+  /// it is served or kept alive).
+  std::size_t threads = 32;
   /// Serve the page from this directory instead of the files built into the
   /// binary (for working on the page without rebuilding). Empty: built in.
   std::string web_root{};

@@ -475,7 +475,7 @@ TEST_F(StudioApi, DatabaseErrorsAre5xxAndLeaveNothingHalfWritten) {
 }
 
 TEST_F(StudioApi, ManyClientsAtOnce) {
-  constexpr int kClients = 8;
+  constexpr int kClients = 16;
   constexpr int kEach = 10;
   std::atomic<int> created{0};
   std::vector<std::thread> threads;
