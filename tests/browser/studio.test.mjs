@@ -52,7 +52,7 @@ async function typeControl(page, name, value) {
 // ASL "M": thumb under the index, middle and ring fingers, which drape over
 // it; pinky closed. A starting point typed as a transcriber would.
 const M_SHAPE = {
-  'thumb.spread': 40, 'thumb.bend': 90, 'thumb.mcp': 30, 'thumb.ip': 10,
+  'thumb.spread': 70, 'thumb.bend': 115, 'thumb.mcp': 25, 'thumb.ip': 15,
   'index.bend': 95, 'index.hook': 40, 'middle.bend': 95, 'middle.hook': 40,
   'ring.bend': 95, 'ring.hook': 40, 'pinky.bend': 150, 'pinky.hook': 100,
 };
