@@ -8,3 +8,8 @@ add_dependencies(cli_test handshape_cli)
 # The commented example must build and run.
 add_test(NAME example.hello_hand COMMAND hello_hand)
 set_tests_properties(example.hello_hand PROPERTIES PASS_REGULAR_EXPRESSION "clamped index.hook")
+if(HANDSHAPE_BUILD_STUDIO)
+  handshape_add_test(studio_cli_test studio_cli_test.cpp LIBS handshape::studio)
+  target_compile_definitions(studio_cli_test PRIVATE HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>")
+  add_dependencies(studio_cli_test handshape_cli)
+endif()
