@@ -14,7 +14,6 @@
 #include <fstream>
 #include <httplib.h>
 #include <mutex>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -249,11 +248,40 @@ struct StudioServer::Impl {
 
   using Params = std::vector<std::string>;
   using Handler = std::function<void(const httplib::Request&, httplib::Response&, const Params&)>;
+  // A path pattern: "/api/signs/{}/revisions" where {} matches one
+  // non-empty path segment, handed to the handler in order. (No std::regex:
+  // simpler, and GCC 12 warns falsely inside it under the sanitizers.)
   struct Route {
     std::string method;
-    std::regex pattern;
+    std::vector<std::string> segments;
     Handler handler;
   };
+
+  static std::vector<std::string> split(std::string_view path) {
+    std::vector<std::string> out;
+    std::size_t start = 1;  // paths start with '/'
+    while (start <= path.size()) {
+      const std::size_t slash = path.find('/', start);
+      const std::size_t end = slash == std::string_view::npos ? path.size() : slash;
+      out.emplace_back(path.substr(start, end - start));
+      start = end + 1;
+    }
+    return out;
+  }
+
+  static bool match(const Route& r, const std::vector<std::string>& parts, Params* params) {
+    if (parts.size() != r.segments.size()) return false;
+    params->clear();
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (r.segments[i] == "{}") {
+        if (parts[i].empty()) return false;
+        params->push_back(parts[i]);
+      } else if (r.segments[i] != parts[i]) {
+        return false;
+      }
+    }
+    return true;
+  }
   std::vector<Route> routes;
 
   Impl(Lexicon& l, StudioSettings s, StudioHooks h)
@@ -309,21 +337,20 @@ struct StudioServer::Impl {
   }
 
   void route(const char* method, const char* pattern, Handler handler) {
-    routes.push_back({method, std::regex(pattern), std::move(handler)});
+    routes.push_back({method, split(pattern), std::move(handler)});
   }
 
   void dispatch(const httplib::Request& req, httplib::Response& res) {
     try {
       std::vector<std::string> allowed;
+      const std::vector<std::string> parts = split(req.path);
+      Params params;
       for (const Route& r : routes) {
-        std::smatch m;
-        if (!std::regex_match(req.path, m, r.pattern)) continue;
+        if (!match(r, parts, &params)) continue;
         if (r.method != req.method && !(r.method == "GET" && req.method == "HEAD")) {
           allowed.push_back(r.method);
           continue;
         }
-        Params params;
-        for (std::size_t i = 1; i < m.size(); ++i) params.push_back(m[i].str());
         r.handler(req, res, params);
         return;
       }
@@ -449,7 +476,7 @@ struct StudioServer::Impl {
       for (const LibraryShape& e : hooks.library) out.push_back(libraryJson(e));
       sendJson(res, 200, {{"entries", out}});
     });
-    route("GET", R"(/api/library/([^/]+)/thumbnail\.png)",
+    route("GET", "/api/library/{}/thumbnail.png",
           [this](auto&, httplib::Response& res, const Params& p) {
             for (const LibraryShape& e : hooks.library) {
               if (e.id != p[0]) continue;
@@ -481,21 +508,20 @@ struct StudioServer::Impl {
       res.set_header("Location", "/api/signs/" + std::to_string(r.value().sign_id));
       sendJson(res, 201, revisionToJson(r.value()));
     });
-    route("GET", R"(/api/signs/([^/]+))", [this](auto&, auto& res, const Params& p) {
+    route("GET", "/api/signs/{}", [this](auto&, auto& res, const Params& p) {
       LexiconResult<Revision> r = lexicon.current(pathId(p[0], "sign"));
       if (!r) return sendFailure(res, r);
       sendJson(res, 200, revisionToJson(r.value()));
     });
-    route("PUT", R"(/api/signs/([^/]+))",
-          [this](const httplib::Request& req, auto& res, const Params& p) {
-            const std::int64_t id = pathId(p[0], "sign");
-            const json body = parseBody(req, settings.max_json_bytes);
-            const SignContent c = signContent(body);
-            LexiconResult<Revision> r = lexicon.reviseSign(id, c, intField(body, "base_revision"));
-            if (!r) return sendFailure(res, r);
-            sendJson(res, 200, revisionToJson(r.value()));
-          });
-    route("DELETE", R"(/api/signs/([^/]+))",
+    route("PUT", "/api/signs/{}", [this](const httplib::Request& req, auto& res, const Params& p) {
+      const std::int64_t id = pathId(p[0], "sign");
+      const json body = parseBody(req, settings.max_json_bytes);
+      const SignContent c = signContent(body);
+      LexiconResult<Revision> r = lexicon.reviseSign(id, c, intField(body, "base_revision"));
+      if (!r) return sendFailure(res, r);
+      sendJson(res, 200, revisionToJson(r.value()));
+    });
+    route("DELETE", "/api/signs/{}",
           [this](const httplib::Request& req, auto& res, const Params& p) {
             const std::int64_t id = pathId(p[0], "sign");
             std::optional<int> base;
@@ -506,22 +532,20 @@ struct StudioServer::Impl {
             if (!r) return sendFailure(res, r);
             sendJson(res, 200, revisionToJson(r.value()));
           });
-    route("GET", R"(/api/signs/([^/]+)/revisions)", [this](auto&, auto& res, const Params& p) {
+    route("GET", "/api/signs/{}/revisions", [this](auto&, auto& res, const Params& p) {
       LexiconResult<std::vector<Revision>> r = lexicon.history(pathId(p[0], "sign"));
       if (!r) return sendFailure(res, r);
       json out = json::array();
       for (const Revision& rev : r.value()) out.push_back(revisionToJson(rev));
       sendJson(res, 200, {{"revisions", out}});
     });
-    route("GET", R"(/api/signs/([^/]+)/revisions/([^/]+))",
-          [this](auto&, auto& res, const Params& p) {
-            const std::int64_t id = pathId(p[0], "sign");
-            LexiconResult<Revision> r =
-                lexicon.revision(id, static_cast<int>(pathId(p[1], "revision")));
-            if (!r) return sendFailure(res, r);
-            sendJson(res, 200, revisionToJson(r.value()));
-          });
-    route("POST", R"(/api/signs/([^/]+)/revisions/([^/]+)/restore)",
+    route("GET", "/api/signs/{}/revisions/{}", [this](auto&, auto& res, const Params& p) {
+      const std::int64_t id = pathId(p[0], "sign");
+      LexiconResult<Revision> r = lexicon.revision(id, static_cast<int>(pathId(p[1], "revision")));
+      if (!r) return sendFailure(res, r);
+      sendJson(res, 200, revisionToJson(r.value()));
+    });
+    route("POST", "/api/signs/{}/revisions/{}/restore",
           [this](const httplib::Request& req, auto& res, const Params& p) {
             const std::int64_t id = pathId(p[0], "sign");
             const int number = static_cast<int>(pathId(p[1], "revision"));
