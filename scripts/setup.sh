@@ -13,6 +13,7 @@ debian_packages=(
   libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev  # the studio's HTTP server
   emscripten node-acorn             # the studio's WebAssembly model
   chromium                          # the studio's browser tests (headless)
+  libceres-dev                      # bounded least squares for the handshape contact solver
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
   libgl-dev libopengl-dev            # find_package(mujoco) requires OpenGL (FindOpenGL)

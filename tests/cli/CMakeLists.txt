@@ -13,3 +13,10 @@ if(HANDSHAPE_BUILD_STUDIO)
   target_compile_definitions(studio_cli_test PRIVATE HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>")
   add_dependencies(studio_cli_test handshape_cli)
 endif()
+
+# The handshape library's commands (docs/handshapes.md).
+handshape_add_test(library_cli_test library_cli_test.cpp)
+target_compile_definitions(library_cli_test PRIVATE
+  HANDSHAPE_CLI="$<TARGET_FILE:handshape_cli>"
+  HANDSHAPE_LIBRARY_DATA_DIR="${PROJECT_SOURCE_DIR}/data/handshapes")
+add_dependencies(library_cli_test handshape_cli)

@@ -9,6 +9,7 @@ handshape_add_test(sincos_test kinematics/sincos_test.cpp)
 handshape_add_test(landmarks_batch_test kinematics/landmarks_batch_test.cpp)
 target_include_directories(sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+add_subdirectory(library)
 handshape_add_test(lexicon_test lexicon/lexicon_test.cpp lexicon/lexicon_concurrency_test.cpp
                    lexicon/lexicon_exchange_test.cpp LIBS handshape::lexicon SQLite::SQLite3)
 target_include_directories(lexicon_test PRIVATE ${PROJECT_SOURCE_DIR}/src/lexicon)
