@@ -185,14 +185,21 @@ describe('handshape studio in the browser', () => {
     assert.deepEqual(page.errors, []);
     await page.close();
 
-    // Export the lexicon as CSV and import it back through the page: the
-    // sign and its three revisions come in as a new sign.
+    // Export the lexicon as CSV and import it back through the page: every
+    // sign (the seeded library ones and M-TEST with its three revisions)
+    // comes in again as a new sign.
     page = await openStudio(browser.context, studio.url);
+    const count = async () => page.evaluate(async () => (await (await fetch('/api/health')).json()).signs);
+    const before = await count();
+    const revisions = await page.evaluate(async () =>
+      (await (await fetch('/api/export?format=json')).json()).signs.reduce((n, s) => n + s.revisions.length, 0));
     const csv = await page.evaluate(async () => (await fetch('/api/export?format=csv')).text());
     assert.match(csv, /^sign,revision,created_at/);
     await page.setInputFiles('#import-file', { name: 'lexicon.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
     await page.waitForFunction(() => document.getElementById('import-report').textContent.startsWith('Imported'));
-    assert.match(await page.textContent('#import-report'), /Imported 1 signs \(3 revisions\)/);
+    assert.equal(await page.textContent('#import-report'),
+                 `Imported ${before} signs (${revisions} revisions) from lexicon.csv`);
+    assert.equal(await count(), 2 * before);
     await page.setInputFiles('#import-file', { name: 'bad.csv', mimeType: 'text/csv',
                                                buffer: Buffer.from('sign,revision,glos\n') });
     await page.waitForFunction(() => document.getElementById('import-report').textContent.includes('nothing was imported'));
