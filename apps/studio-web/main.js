@@ -243,9 +243,18 @@ class Studio {
     const q = $('library-search').value.trim().toLowerCase();
     const list = $('library-list');
     list.innerHTML = '';
-    for (const e of this.library) {
-      const text = `${e.id} ${e.name} ${e.description || ''}`.toLowerCase();
-      if (q && !text.includes(q)) continue;
+    // Names that match best come first: the exact name, then names that
+    // start with the text, then any mention (in the id or description).
+    const rank = e => {
+      const n = (e.name || '').toLowerCase(), id = e.id.toLowerCase();
+      if (!q) return 0;
+      if (n === q || id === q) return 0;
+      if (n.startsWith(q) || id.startsWith(q)) return 1;
+      return `${id} ${n} ${e.description || ''}`.toLowerCase().includes(q) ? 2 : -1;
+    };
+    const shown = this.library.map((e, i) => [rank(e), i, e]).filter(([r]) => r >= 0)
+      .sort((a, b) => a[0] - b[0] || a[1] - b[1]).map(([, , e]) => e);
+    for (const e of shown) {
       const li = document.createElement('li');
       const b = document.createElement('button');
       b.type = 'button';
