@@ -5,6 +5,8 @@ option(HANDSHAPE_WERROR "Treat compiler warnings as errors" ON)
 option(HANDSHAPE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(HANDSHAPE_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(HANDSHAPE_BUILD_APPS "Build the handshape command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(HANDSHAPE_BUILD_STUDIO "Build the transcription studio (HTTP server + page)" ${PROJECT_IS_TOP_LEVEL})
+option(HANDSHAPE_BUILD_WASM "Build the studio's WebAssembly model (needs emscripten)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,6 +18,7 @@ include(Warnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(SQLite3 REQUIRED)  # the lexicon
 find_package(Ceres 2.1 REQUIRED)  # the handshape library's contact solver
 # glTF export (src/formats/gltf.cpp): Debian's libtinygltf-dev, a shared
 # library with the implementation compiled in; its header includes

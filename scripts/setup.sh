@@ -9,6 +9,9 @@ preset="${1:-release}"
 debian_packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libsqlite3-dev                    # the lexicon (studio)
+  libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev  # the studio's HTTP server
+  emscripten node-acorn             # the studio's WebAssembly model
   libceres-dev                      # bounded least squares for the handshape contact solver
   libtinygltf-dev libstb-dev        # glTF export (tinygltf, Debian build with the implementation)
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -32,6 +35,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+# The studio page's JavaScript (three.js, built into the binary) and the
+# checks' Node packages, pinned by package-lock.json.
+scripts/npm_ci.sh
 
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset"

@@ -2,15 +2,14 @@
 # Installs the real clients that check the exported files (tests/clients/):
 # the Node packages pinned in package-lock.json (Khronos glTF-Validator,
 # three.js, MediaPipe Hands, playwright-core) with `npm ci`, Debian's Chromium
-# (driven by playwright-core for the MediaPipe check, tests/mediapipe/) and
-# Debian's Blender with numpy (its glTF importer needs numpy;
+# (driven by playwright-core for the MediaPipe check and the studio's browser
+# tests) and Debian's Blender with numpy (its glTF importer needs numpy;
 # --no-install-recommends leaves it out). Idempotent.
 #   scripts/setup_clients.sh            (HANDSHAPE_SKIP_BLENDER=1 skips Blender)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 debian_packages=(python3-numpy blender chromium)
-command -v node >/dev/null 2>&1 || debian_packages+=(nodejs npm)
 [ "${HANDSHAPE_SKIP_BLENDER:-0}" = 1 ] && debian_packages=("${debian_packages[@]/blender/}")
 
 missing=()
@@ -25,11 +24,4 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# npm ci only when package-lock.json changed since the last install (its hash
-# is kept beside node_modules; mtimes are unreliable across checkouts).
-lock_hash="$(sha256sum package-lock.json | cut -d' ' -f1)"
-if [ "$(cat node_modules/.handshape-lock-sha256 2>/dev/null)" != "$lock_hash" ]; then
-  echo "setup_clients: npm ci"
-  npm ci --no-audit --no-fund --loglevel=error
-  echo "$lock_hash" > node_modules/.handshape-lock-sha256
-fi
+scripts/npm_ci.sh

@@ -103,3 +103,10 @@ add_library(handshape_render
 add_library(handshape::render ALIAS handshape_render)
 target_link_libraries(handshape_render PUBLIC handshape PRIVATE OpenGL::OpenGL OpenGL::EGL PNG::PNG Freetype::Freetype)
 handshape_set_warnings(handshape_render)
+# The lexicon (SQLite) and the transcription studio (HTTP server + page):
+# targets of their own, so the model library and its WebAssembly build stay
+# free of the database and the server.
+add_subdirectory(lexicon)
+if(HANDSHAPE_BUILD_STUDIO)
+  add_subdirectory(studio)
+endif()

@@ -4,4 +4,8 @@ set_target_properties(handshape_cli PROPERTIES OUTPUT_NAME handshape)
 target_link_libraries(handshape_cli PRIVATE handshape::handshape handshape::contact_solver
                                             handshape::render handshape::fitting
                                             CLI11::CLI11)
+if(HANDSHAPE_BUILD_STUDIO)
+  target_sources(handshape_cli PRIVATE studio_commands.cpp)
+  target_link_libraries(handshape_cli PRIVATE handshape::studio)
+endif()
 handshape_set_warnings(handshape_cli)

@@ -10,6 +10,7 @@
 #include "fit_commands.h"
 #include "library_commands.h"
 #include "render_commands.h"
+#include "studio_commands.h"
 #include <map>
 #include <string>
 
@@ -137,6 +138,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   fit_cmd->add_flag("--compact", fit.output_format.compact, "write one-line JSON");
 
+  // `handshape studio` (studio_commands.h).
+  cli::StudioCommandSettings studio;
+  CLI::App* studio_cmd = app.add_subcommand(
+      "studio", "Serve the transcription studio: shape hands in the browser, save signs");
+  studio_cmd->add_option("--db", studio.db, "lexicon file (SQLite; created if missing)")
+      ->capture_default_str();
+  studio_cmd->add_option("--port", studio.port, "port; 0 picks a free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  studio_cmd->add_option("--host", studio.host, "address to bind (0.0.0.0: every interface)")
+      ->capture_default_str();
+  studio_cmd->add_flag("!--no-seed", studio.seed,
+                       "do not fill a new lexicon with the library handshapes");
+  studio_cmd->add_option("--web-root", studio.web_root,
+                         "serve the page from this directory instead of the built-in files");
+
   CLI11_PARSE(app, argc, argv);
 
   if (const std::optional<int> code = library_commands.run()) return *code;
@@ -155,6 +172,8 @@ int main(int argc, char** argv) {
           fit_residual == "positions" ? FitResidual::Positions : FitResidual::BoneDirections;
     return cli::runFit(fit);
   }
+
+  if (*studio_cmd) return cli::runStudio(studio);
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;
