@@ -165,8 +165,7 @@ int runFit(const FitSettings& settings) {
   std::vector<double> medians, p95s;
   std::size_t fitted = 0;
   for (std::size_t i = 0; i < fits.size(); ++i) {
-    list.push_back(frameJson(i, fits[i], model, options.side, &matcher,
-                             settings.nearest_count));
+    list.push_back(frameJson(i, fits[i], model, options.side, &matcher, settings.nearest_count));
     if (!fits[i].report.usable()) continue;
     ++fitted;
     medians.push_back(fits[i].report.medianResidualMm());

@@ -1,9 +1,9 @@
 // `handshape`: the command-line tool. This file only parses flags into the
 // settings of commands.h and calls one run function.
 
-#include <CLI/CLI.hpp>
-
 #include "handshape/mesh/hand_mesh.h"
+
+#include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "export_commands.h"
@@ -132,7 +132,8 @@ int main(int argc, char** argv) {
       ->add_option("--residual", fit_residual,
                    "compare positions, or bones by direction (default: bones for MediaPipe)")
       ->check(CLI::IsMember({"positions", "bones"}));
-  fit_cmd->add_option("--shapes", fit.shapes, "named handshapes to rank each frame against (default: the library)");
+  fit_cmd->add_option("--shapes", fit.shapes,
+                      "named handshapes to rank each frame against (default: the library)");
   fit_cmd->add_option("--nearest", fit.nearest_count, "candidates listed per frame")
       ->default_val(3)
       ->check(CLI::Range(1, 100));

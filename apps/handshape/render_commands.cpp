@@ -6,12 +6,11 @@
 #include "handshape/render/chart.h"
 #include "handshape/render/hand_renderer.h"
 
+#include "library_commands.h"
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <iostream>
-
-#include "library_commands.h"
 
 namespace handshape::cli {
 namespace {

@@ -1,20 +1,25 @@
 #include "studio_commands.h"
 
+#include "handshape/formats/gltf.h"
 #include "handshape/lexicon/lexicon.h"
-#include "handshape/studio/studio_server.h"
-
-#include "commands.h"
-
 #include "handshape/library/collision.h"
 #include "handshape/library/contacts.h"
 #include "handshape/library/distance.h"
 #include "handshape/library/handshape_library.h"
+#include "handshape/mesh/hand_mesh.h"
 #include "handshape/model/hand_model.h"
+#include "handshape/render/hand_renderer.h"
+#include "handshape/render/image.h"
+#include "handshape/studio/studio_server.h"
 
+#include "commands.h"
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <iostream>
+#include <map>
+#include <mutex>
 #include <thread>
 
 namespace handshape::cli {
@@ -46,6 +51,93 @@ StudioHooks libraryHooks() {
   return hooks;
 }
 
+// The skinned hand of the page, one GLB per side, built on first request
+// (the mesh takes about a second) and kept: the neutral handshape with the
+// procedural mesh (mesh/hand_mesh.h), exactly what `handshape export` writes.
+class HandGlbCache {
+ public:
+  Result<std::string> get(Side side) {
+    std::lock_guard lock(mutex_);
+    std::optional<Result<std::string>>& slot = side == Side::Left ? left_ : right_;
+    if (!slot) slot = build(side);
+    return *slot;
+  }
+
+ private:
+  static Result<std::string> build(Side side) {
+    const HandModel& model = HandModel::standard();
+    Result<HandMesh> mesh = buildHandMesh(model);
+    if (!mesh) return Error{mesh.error()};
+    Handshape neutral;
+    neutral.side = side;
+    Result<GltfFile> file = gltfFromHandshape(model, neutral, &mesh.value().skin);
+    if (!file) return Error{file.error()};
+    return std::move(file).value().bytes;
+  }
+  std::mutex mutex_;
+  std::optional<Result<std::string>> right_, left_;
+};
+
+// Thumbnails of the library handshapes for the picker. OpenGL contexts belong
+// to one thread, and the server answers on many, so one worker thread owns the
+// renderer and draws every thumbnail once, in library order, from startup; a
+// request waits for its own (the first few arrive within a second).
+class ThumbnailCache {
+ public:
+  static constexpr int kSizePx = 96;
+
+  explicit ThumbnailCache(std::vector<LibraryShape> shapes)
+      : shapes_(std::move(shapes)), worker_([this] { run(); }) {}
+  ~ThumbnailCache() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    worker_.join();
+  }
+  ThumbnailCache(const ThumbnailCache&) = delete;
+  ThumbnailCache& operator=(const ThumbnailCache&) = delete;
+
+  std::optional<std::string> get(const std::string& id) {
+    std::unique_lock lock(mutex_);
+    ready_.wait(lock, [&] { return done_ || pngs_.count(id) > 0; });
+    const auto it = pngs_.find(id);
+    return it == pngs_.end() ? std::nullopt : std::optional<std::string>(it->second);
+  }
+
+ private:
+  void run() {
+    Result<std::unique_ptr<HandshapeRenderer>> renderer =
+        HandshapeRenderer::create(HandModel::standard());
+    if (!renderer) std::cerr << "warning: no library thumbnails (" << renderer.error() << ")\n";
+    for (std::size_t i = 0; renderer && i < shapes_.size(); ++i) {
+      {
+        std::lock_guard lock(mutex_);
+        if (stop_) break;
+      }
+      const LibraryShape& e = shapes_[i];
+      Result<HandshapeRenderer::Output> out =
+          renderer.value()->render(e.shape.controls, Side::Right, ViewSettings{}, kSizePx, kSizePx);
+      if (!out) continue;
+      Result<std::string> png = encodePng(out.value().image);
+      if (!png) continue;
+      std::lock_guard lock(mutex_);
+      pngs_[e.id] = std::move(png).value();
+      ready_.notify_all();
+    }
+    std::lock_guard lock(mutex_);
+    done_ = true;
+    ready_.notify_all();
+  }
+
+  std::vector<LibraryShape> shapes_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::map<std::string, std::string> pngs_;
+  bool done_ = false, stop_ = false;
+  std::thread worker_;  // last: starts after the members it uses
+};
+
 }  // namespace
 
 int runStudio(const StudioCommandSettings& settings) {
@@ -68,6 +160,10 @@ int runStudio(const StudioCommandSettings& settings) {
       std::cout << "Seeded " << settings.db << " with " << seeded.value()
                 << " library handshapes\n";
   }
+  HandGlbCache hand_glb;
+  hooks.hand_glb = [&hand_glb](Side side) { return hand_glb.get(side); };
+  ThumbnailCache thumbnails(hooks.library);
+  hooks.thumbnail = [&thumbnails](const LibraryShape& e) { return thumbnails.get(e.id); };
   StudioServer server(lex,
                       {.host = settings.host, .port = settings.port, .web_root = settings.web_root},
                       std::move(hooks));

@@ -399,7 +399,11 @@ async function start() {
   const view = new HandView($('canvas-holder'), model);
   const studio = new Studio(model, view);
   studio.setOpen(null);
-  await studio.loadLibrary();
+  // The skinned hand of both sides (capsules until they arrive, or if the
+  // server has no mesh), and the library picker.
+  await Promise.all([view.loadSkinnedHand('right', '/api/hand.glb?hand=right'),
+                     view.loadSkinnedHand('left', '/api/hand.glb?hand=left'),
+                     studio.loadLibrary()]);
   setStatus('Ready');
   return studio;
 }

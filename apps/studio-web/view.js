@@ -1,13 +1,16 @@
-// The 3D view: the 16 bodies of the model drawn as capsules (and the palm as
-// a rounded slab) sized from the model's widths, each placed by the body
-// transform the WebAssembly model computes. Renders on demand: one frame per
-// change, none while nothing moves.
+// The 3D view: the skinned hand (the procedural mesh of src/mesh, served as a
+// GLB by /api/hand.glb, the same file `handshape export` writes), its 16
+// bones placed by the body transforms the WebAssembly model computes. Until
+// the mesh has loaded, or if it cannot be, the bodies are drawn as capsules
+// (and the palm as a rounded slab) sized from the model's widths. Renders on
+// demand: one frame per change, none while nothing moves.
 //
 // Frames: the model's palm frame (x out of the palm, y toward the thumb, z
 // toward the fingers, mm) is the world frame; the camera's up is +z, so the
 // fingers point up on screen.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 // Landmark pairs spanning each body (MediaPipe order), body order of the model.
 const SPANS = [null, [1, 2], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [9, 10], [10, 11], [11, 12],
@@ -49,6 +52,9 @@ export class HandView {
     this.pending = false;
     this.frames = 0;
     this.buildHand();
+    this.skinned = { right: null, left: null };  // loaded GLB hands, per side
+    this.left = false;
+    this.lastPose = null;
     new ResizeObserver(() => this.resize()).observe(holder);
     this.resize();
     this.setView('signer');
@@ -94,17 +100,87 @@ export class HandView {
     }
   }
 
+  /// Loads the skinned hand of one side from `url` (a GLB whose skin joints
+  /// are the 16 bodies in model order, bound in the neutral handshape).
+  /// Resolves to true once it is shown, false if it could not be loaded (the
+  /// capsules stay).
+  async loadSkinnedHand(side, url) {
+    let gltf;
+    try {
+      gltf = await new GLTFLoader().loadAsync(url);
+    } catch (e) {
+      console.warn(`hand mesh unavailable (${url}): ${e.message}`);
+      return false;
+    }
+    let mesh = null;
+    gltf.scene.traverse(o => { if (o.isSkinnedMesh && !mesh) mesh = o; });
+    if (!mesh || mesh.skeleton.bones.length !== this.model.bodyCount) return false;
+    // Bind: bone b's world matrix is set each pose to
+    //   P_b · N_b⁻¹ · F · W_b,
+    // where P_b is the body's transform now and N_b in the neutral handshape
+    // (both from the WebAssembly model, palm frame, mm), W_b the bone's world
+    // matrix in the file's own space (glTF: metres, y up) and F the map from
+    // that space to the palm frame. The skinning then moves each vertex by
+    // P_b · N_b⁻¹ in the palm frame, whatever the file's units and axes.
+    gltf.scene.updateMatrixWorld(true);
+    const neutral = this.model.pose(this.model.info.controls.map(c => c.neutral), side === 'left');
+    const fileToPalm = new THREE.Matrix4().makeBasis(
+      new THREE.Vector3(0, 0, 1), new THREE.Vector3(1, 0, 0), new THREE.Vector3(0, 1, 0));
+    // glTF is y-up: the file's (x, y, z) are the palm frame's (y, z, x), in
+    // metres (formats/gltf.cpp, palmToYUp).
+    fileToPalm.transpose().premultiply(new THREE.Matrix4().makeScale(1000, 1000, 1000));
+    const bones = mesh.skeleton.bones;
+    const fromNeutral = [];
+    for (let b = 0; b < bones.length; ++b) {
+      const n = this.bodyMatrix(neutral.bodies, b);
+      fromNeutral.push(n.invert().multiply(fileToPalm).multiply(bones[b].matrixWorld));
+    }
+    // The bones hang directly under the scene, so their matrix is their world.
+    for (const bone of bones) {
+      this.scene.attach(bone);
+      bone.matrixAutoUpdate = false;
+    }
+    mesh.removeFromParent();
+    mesh.frustumCulled = false;  // its bounds are those of the bind pose
+    mesh.material = new THREE.MeshStandardMaterial({ color: 0xd9a27e, roughness: 0.6 });
+    mesh.visible = false;
+    this.scene.add(mesh);
+    this.skinned[side] = { mesh, bones, fromNeutral };
+    if (this.lastPose) this.setPose(this.lastPose, this.left);
+    return true;
+  }
+
+  bodyMatrix(bodies, b) {
+    const o = 7 * b;
+    return new THREE.Matrix4().compose(
+      new THREE.Vector3(bodies[o], bodies[o + 1], bodies[o + 2]),
+      new THREE.Quaternion(bodies[o + 4], bodies[o + 5], bodies[o + 6], bodies[o + 3]),
+      new THREE.Vector3(1, 1, 1));
+  }
+
   /// Places every body from the model's output (16 × position + quaternion
-  /// w, x, y, z). A left hand's bodies are mirrored by the model; the palm's
-  /// off-centre slab is mirrored here to match.
+  /// w, x, y, z). A left hand's bodies are mirrored by the model; the left
+  /// skinned hand is the mirrored mesh, and the capsules' off-centre palm
+  /// slab is mirrored here to match.
   setPose(bodies, left) {
+    this.lastPose = Float64Array.from(bodies);
+    this.left = left;
     const q = new THREE.Quaternion(), p = new THREE.Vector3(), s = new THREE.Vector3(1, 1, 1);
+    const skinned = this.skinned[left ? 'left' : 'right'];
+    for (const side of ['left', 'right'])
+      if (this.skinned[side]) this.skinned[side].mesh.visible = this.skinned[side] === skinned;
     for (let b = 0; b < this.bodies.length; ++b) {
       const o = 7 * b;
       p.set(bodies[o], bodies[o + 1], bodies[o + 2]);
       q.set(bodies[o + 4], bodies[o + 5], bodies[o + 6], bodies[o + 3]);
       this.bodies[b].group.matrix.compose(p, q, s);
       this.bodies[b].group.matrixWorldNeedsUpdate = true;
+      this.bodies[b].group.visible = !skinned;
+      if (skinned) {
+        const bone = skinned.bones[b];
+        bone.matrix.compose(p, q, s).multiply(skinned.fromNeutral[b]);
+        bone.matrixWorldNeedsUpdate = true;
+      }
     }
     this.bodies[0].mesh.scale.y = left ? -1 : 1;
     this.requestRender();

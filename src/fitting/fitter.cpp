@@ -638,8 +638,8 @@ HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, F
       const int l0 = static_cast<int>(mcpLandmark(kFingers[i]));
       const bool readable = f.present(l0 + 1) && f.present(l0 + 2) && f.present(l0 + 3);
       if (!readable) {
-        const Control bend_control = static_cast<Control>(static_cast<int>(Control::IndexBend) +
-                                                          3 * static_cast<int>(i));
+        const Control bend_control =
+            static_cast<Control>(static_cast<int>(Control::IndexBend) + 3 * static_cast<int>(i));
         alt.fingers[i][1] =
             std::min(limits.finger_mcp_bend.max + hook, controlRange(limits, bend_control).max);
         alt.fingers[i][2] = 0;

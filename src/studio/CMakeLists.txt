@@ -43,6 +43,9 @@ if(EXISTS ${three}/build/three.module.js)
     /vendor/three/three.module.js ${three}/build/three.module.js
     /vendor/three/three.core.js ${three}/build/three.core.js
     /vendor/three/addons/controls/OrbitControls.js ${three}/examples/jsm/controls/OrbitControls.js
+    /vendor/three/addons/loaders/GLTFLoader.js ${three}/examples/jsm/loaders/GLTFLoader.js
+    /vendor/three/addons/utils/BufferGeometryUtils.js ${three}/examples/jsm/utils/BufferGeometryUtils.js
+    /vendor/three/addons/utils/SkeletonUtils.js ${three}/examples/jsm/utils/SkeletonUtils.js
     /vendor/three/LICENSE ${three}/LICENSE)
 else()
   message(WARNING "node_modules/three is missing (run npm ci): the studio page will not load")

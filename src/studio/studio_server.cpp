@@ -441,7 +441,8 @@ struct StudioServer::Impl {
                 {"schema_version", Lexicon::schemaVersion()},
                 {"signs", n.value()},
                 {"library", hooks.library.size()},
-                {"collisions", static_cast<bool>(hooks.collisions)}});
+                {"collisions", static_cast<bool>(hooks.collisions)},
+                {"hand_mesh", static_cast<bool>(hooks.hand_glb)}});
     });
     route("GET", "/api/model", [](auto&, auto& res, auto&) {
       const HandModel& model = HandModel::standard();
@@ -487,6 +488,17 @@ struct StudioServer::Impl {
               return;
             }
             sendError(res, 404, "no library handshape '" + p[0] + "'");
+          });
+    route("GET", "/api/hand.glb",
+          [this](const httplib::Request& req, httplib::Response& res, auto&) {
+            const std::string hand = req.has_param("hand") ? req.get_param_value("hand") : "right";
+            if (hand != "right" && hand != "left")
+              return sendError(res, 400, "hand must be 'right' or 'left', not '" + hand + "'");
+            if (!hooks.hand_glb) return sendError(res, 404, "this studio has no hand mesh");
+            Result<std::string> glb = hooks.hand_glb(hand == "left" ? Side::Left : Side::Right);
+            if (!glb) return sendError(res, 500, "cannot build the hand mesh: " + glb.error());
+            res.set_header("Cache-Control", "max-age=3600");
+            res.set_content(glb.value(), "model/gltf-binary");
           });
     route("GET", "/api/signs", [this](const httplib::Request& req, auto& res, auto&) {
       GlossQuery q;

@@ -38,6 +38,32 @@ async function shot(page) {
   return page.locator('#canvas-holder canvas').screenshot();
 }
 
+// The skinned hand on screen follows the model: for each fingertip landmark
+// of the current pose (the WebAssembly model), the distance to the nearest
+// vertex of the skinned mesh as three.js skins it (applyBoneTransform), mm.
+// A wrong bone order, axis or unit map puts tips centimetres off the surface.
+async function tipToSkinDistances(page) {
+  return page.evaluate(async () => {
+    const s = await window.studio;
+    const view = s.view;
+    const skinned = view.skinned[view.left ? 'left' : 'right'];
+    if (!skinned || !skinned.mesh.visible) return null;
+    const mesh = skinned.mesh;
+    mesh.updateMatrixWorld(true);
+    mesh.skeleton.update();
+    const pos = mesh.geometry.attributes.position;
+    const V = mesh.position.constructor;
+    const verts = [];
+    for (let i = 0; i < pos.count; ++i)
+      verts.push(mesh.applyBoneTransform(i, new V().fromBufferAttribute(pos, i)));
+    const lm = s.model.pose(s.values, s.left).landmarks;
+    return [4, 8, 12, 16, 20].map(t => {
+      const tip = new V(lm[3 * t], lm[3 * t + 1], lm[3 * t + 2]);
+      return Math.min(...verts.map(v => v.distanceTo(tip)));
+    });
+  });
+}
+
 async function controlValue(page, name) {
   const [d, k] = name.split('.');
   return Number(await page.inputValue(`#num-${d}-${k}`));
@@ -76,6 +102,10 @@ describe('handshape studio in the browser', () => {
     assert.equal(await controlValue(page, 'thumb.spread'), 10, 'neutral thumb spread');
     const frames = await page.evaluate(async () => (await window.studio).view.frames);
     assert.ok(frames >= 1);
+    // The skinned hand (GLB from /api/hand.glb), not the capsule stand-in.
+    const tips = await tipToSkinDistances(page);
+    assert.ok(tips, 'the skinned hand is shown');
+    for (const d of tips) assert.ok(d < 6, `fingertip ${d.toFixed(1)} mm from the skin`);
     assert.deepEqual(page.errors, []);
     await page.close();
   });
@@ -113,6 +143,11 @@ describe('handshape studio in the browser', () => {
     await page.check('input[name=hand][value=left]');
     const left = await shot(page);
     assert.ok(await differingFraction(page, right, left) > 0.005);
+    // The left skinned hand follows the mirrored pose, in a fist too.
+    await page.click('button[data-library="a"]');
+    const tips = await tipToSkinDistances(page);
+    assert.ok(tips, 'the left skinned hand is shown');
+    for (const d of tips) assert.ok(d < 6, `left fingertip ${d.toFixed(1)} mm from the skin`);
     await page.click('[data-view=side]');
     const side = await shot(page);
     assert.ok(await differingFraction(page, left, side) > 0.005);

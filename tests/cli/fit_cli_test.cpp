@@ -86,8 +86,8 @@ TEST_F(FitCli, RefusesMissingFilesImageCoordinatesAndBadShapes) {
 
 TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLetterI) {
   ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
-  const auto fit =
-      runCommand(kCli + " fit " + shellQuote(kRealData) + " --compact -o " + shellQuote(path("real.json")));
+  const auto fit = runCommand(kCli + " fit " + shellQuote(kRealData) + " --compact -o " +
+                              shellQuote(path("real.json")));
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
   const nlohmann::json out = readJson("real.json");
   ASSERT_TRUE(out.is_object());

@@ -40,9 +40,9 @@ class RenderCli : public ::testing::Test {
 
 TEST_F(RenderCli, RendersALibraryHandshapeWithItsLandmarks) {
   const fs::path png = dir_ / "l.png", json = dir_ / "l.json";
-  ASSERT_EQ(run("render l -o " + png.string() +
-                " --size 160 --view palm --landmarks " + json.string()),
-            0);
+  ASSERT_EQ(
+      run("render l -o " + png.string() + " --size 160 --view palm --landmarks " + json.string()),
+      0);
   const Result<Image> image = decodePng(readTextFile(png.string()).value());
   ASSERT_TRUE(image.ok()) << image.error();
   EXPECT_EQ(image.value().width, 160);
@@ -64,8 +64,8 @@ TEST_F(RenderCli, RendersALibraryHandshapeWithItsLandmarks) {
 
 TEST_F(RenderCli, LeftHandMirrorsTheLandmarks) {
   const fs::path r = dir_ / "r.json", l = dir_ / "l.json";
-  ASSERT_EQ(run("render V -o " + (dir_ / "r.png").string() + " --size 100 --landmarks " + r.string()),
-            0);
+  ASSERT_EQ(
+      run("render V -o " + (dir_ / "r.png").string() + " --size 100 --landmarks " + r.string()), 0);
   ASSERT_EQ(run("render V -o " + (dir_ / "l.png").string() +
                 " --size 100 --hand left --landmarks " + l.string()),
             0);

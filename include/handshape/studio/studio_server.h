@@ -45,6 +45,10 @@ struct StudioHooks {
   std::function<nlohmann::json(const HandshapeControls&)> collisions{};
   /// A PNG thumbnail of a library handshape. Unset or nullopt: no thumbnail.
   std::function<std::optional<std::string>(const LibraryShape&)> thumbnail{};
+  /// The skinned hand for the page's 3D view: a GLB of the neutral handshape
+  /// of `side` with the hand mesh bound to the 16 bodies (formats/gltf.h).
+  /// Unset or an error: the page draws the bodies as capsules.
+  std::function<Result<std::string>(Side side)> hand_glb{};
 };
 
 struct StudioSettings {

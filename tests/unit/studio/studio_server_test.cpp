@@ -190,6 +190,30 @@ TEST_F(StudioApi, HooksArePluggedThrough) {
   expectError(send("GET", "/api/library/zz/thumbnail.png"), 404, "no library handshape");
 }
 
+TEST_F(StudioApi, TheHandMeshIsServedPerSide) {
+  StudioHooks hooks;
+  std::vector<Side> asked;
+  hooks.hand_glb = [&asked](Side side) -> Result<std::string> {
+    asked.push_back(side);
+    if (side == Side::Left) return Error{"no left mesh today"};
+    return std::string("glTF\x02\0\0\0", 8);
+  };
+  startServer(std::move(hooks));
+  EXPECT_EQ(send("GET", "/api/health").body["hand_mesh"], true);
+  Reply glb = send("GET", "/api/hand.glb");
+  EXPECT_EQ(glb.status, 200);
+  EXPECT_EQ(glb.content_type, "model/gltf-binary");
+  EXPECT_EQ(glb.text.substr(0, 4), "glTF");
+  expectError(send("GET", "/api/hand.glb?hand=left"), 500, "no left mesh today");
+  expectError(send("GET", "/api/hand.glb?hand=up"), 400, "hand must be 'right' or 'left'");
+  EXPECT_EQ(asked, (std::vector<Side>{Side::Right, Side::Left}));
+}
+
+TEST_F(StudioApi, WithoutAHandMeshTheGlbIsNotFound) {
+  EXPECT_EQ(send("GET", "/api/health").body["hand_mesh"], false);
+  expectError(send("GET", "/api/hand.glb"), 404, "no hand mesh");
+}
+
 TEST_F(StudioApi, LibraryListsEveryEntryWithItsHandshape) {
   Reply lib = send("GET", "/api/library");
   ASSERT_EQ(lib.status, 200);
