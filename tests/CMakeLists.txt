@@ -26,3 +26,11 @@ if(HANDSHAPE_BUILD_STUDIO AND HANDSHAPE_BUILD_APPS)
   add_subdirectory(wasm)
   add_subdirectory(browser)
 endif()
+
+# The style: every tracked C++ file is clang-formatted (scripts/check_format.sh).
+find_program(HANDSHAPE_CLANG_FORMAT clang-format)
+find_program(HANDSHAPE_GIT git)
+if(HANDSHAPE_CLANG_FORMAT AND HANDSHAPE_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+  set_tests_properties(format.clang_format PROPERTIES LABELS format)
+endif()

@@ -9,11 +9,14 @@
 
 #if !defined(__cpp_lib_bit_cast)
 namespace std {
+// clang-format 14 misplaces a requires clause:
+// clang-format off
 template <class To, class From>
   requires(sizeof(To) == sizeof(From) && is_trivially_copyable_v<To> &&
            is_trivially_copyable_v<From>)
 constexpr To bit_cast(const From& from) noexcept {
   return __builtin_bit_cast(To, from);
 }
+// clang-format on
 }  // namespace std
 #endif
