@@ -14,8 +14,8 @@
 // handshapes detected, a median error <= 0.15. The report says which goals
 // are met. The test fails (exit 1) below the floors that the renders reach
 // today, so that a regression shows: every open handshape detected, at least
-// half of all detected, and a median (over the detected handshapes) of the
-// per-handshape median errors <= 0.15.
+// kFloorDetectedShare of all detected, and a median (over the detected
+// handshapes) of the per-handshape median errors <= kFloorMedianError.
 // "Open" = all four fingers extended: bend and hook <= 20 degrees.
 //
 // Network: files are served on 127.0.0.1 only and every other request is
@@ -47,7 +47,11 @@ const kMediaPipe = path.join(root, 'node_modules', '@mediapipe', 'hands');
 const kFinger = ['index', 'middle', 'ring', 'pinky'];
 const kGoalDetectedShare = 0.9;
 const kGoalMedianError = 0.15;
+// Floors: just below what the full run reaches (docs/mediapipe-check.md), so
+// that a regression of the renders fails the test. MediaPipe's detections
+// near its threshold flip with small changes of the image, hence the margin.
 const kFloorDetectedShare = 0.5;
+const kFloorMedianError = 0.12;
 
 function isOpen(shape) {
   return kFinger.every((f) => (shape[f]?.bend ?? 0) <= 20 && (shape[f]?.hook ?? 0) <= 20);
@@ -296,12 +300,13 @@ async function main() {
   const failures = [];
   if (summary.openDetected < summary.open) failures.push('an open handshape was not detected');
   if (!(summary.detectedShare >= kFloorDetectedShare)) failures.push(`fewer than ${100 * kFloorDetectedShare}% detected`);
-  if (!(summary.medianOfMedians <= kGoalMedianError)) failures.push(`median error ${summary.medianOfMedians.toFixed(3)} > ${kGoalMedianError}`);
+  if (!(summary.medianOfMedians <= kFloorMedianError)) failures.push(`median error ${summary.medianOfMedians.toFixed(3)} > ${kFloorMedianError}`);
   if (failures.length) {
     console.log('\nFAILED: ' + failures.join('; '));
     process.exit(1);
   }
-  console.log('\nPASSED: above the floors (open handshapes detected, >= 50% detected, median error <= 0.15).');
+  console.log(`\nPASSED: above the floors (open handshapes detected, >= ${100 * kFloorDetectedShare}% detected, ` +
+              `median error <= ${kFloorMedianError}).`);
 }
 
 main().catch((e) => {
