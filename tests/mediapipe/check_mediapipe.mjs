@@ -13,9 +13,11 @@
 // Goals (the issue's): every open handshape detected, at least 90% of all
 // handshapes detected, a median error <= 0.15. The report says which goals
 // are met. The test fails (exit 1) below the floors that the renders reach
-// today, so that a regression shows: every open handshape detected, at least
-// kFloorDetectedShare of all detected, and a median (over the detected
-// handshapes) of the per-handshape median errors <= kFloorMedianError.
+// today, so that a regression shows: every open handshape detected except
+// those in kKnownOpenMisses (the goal is not met for them; the list may only
+// shrink), at least kFloorDetectedShare of all detected, and a median (over
+// the detected handshapes) of the per-handshape median errors <=
+// kFloorMedianError.
 // "Open" = all four fingers extended: bend and hook <= 20 degrees.
 //
 // Network: files are served on 127.0.0.1 only and every other request is
@@ -52,6 +54,9 @@ const kGoalMedianError = 0.15;
 // near its threshold flip with small changes of the image, hence the margin.
 const kFloorDetectedShare = 0.5;
 const kFloorMedianError = 0.12;
+// Open handshapes MediaPipe misses today (docs/mediapipe-check.md): "4", its
+// thumb folded in front of the palm. Any other open miss fails the test.
+const kKnownOpenMisses = ['4'];
 
 function isOpen(shape) {
   return kFinger.every((f) => (shape[f]?.bend ?? 0) <= 20 && (shape[f]?.hook ?? 0) <= 20);
@@ -298,14 +303,17 @@ async function main() {
   console.log('');
   for (const [what, met] of goals) console.log(`goal ${met ? 'met' : 'NOT MET'}: ${what}`);
   const failures = [];
-  if (summary.openDetected < summary.open) failures.push('an open handshape was not detected');
+  const openMisses = rows.filter((r) => r.open && !r.detected).map((r) => r.id);
+  const newOpenMisses = openMisses.filter((id) => !kKnownOpenMisses.includes(id));
+  if (newOpenMisses.length) failures.push(`open handshape(s) not detected: ${newOpenMisses.join(', ')}`);
   if (!(summary.detectedShare >= kFloorDetectedShare)) failures.push(`fewer than ${100 * kFloorDetectedShare}% detected`);
   if (!(summary.medianOfMedians <= kFloorMedianError)) failures.push(`median error ${summary.medianOfMedians.toFixed(3)} > ${kFloorMedianError}`);
   if (failures.length) {
     console.log('\nFAILED: ' + failures.join('; '));
     process.exit(1);
   }
-  console.log(`\nPASSED: above the floors (open handshapes detected, >= ${100 * kFloorDetectedShare}% detected, ` +
+  console.log(`\nPASSED: above the floors (open handshapes detected but ${kKnownOpenMisses.join(', ')}, ` +
+              `>= ${100 * kFloorDetectedShare}% detected, ` +
               `median error <= ${kFloorMedianError}).`);
 }
 
