@@ -45,7 +45,13 @@ try {
   const lat = (await page.evaluate(() => window.latencies)).sort((a, b) => a - b);
   const q = p => lat[Math.min(lat.length - 1, Math.floor(p * lat.length))];
   const version = browser.context.browser()?.version() ?? 'chromium';
-  console.log(`renderer: ${renderer}; browser ${version}; ${lat.length} slider inputs`);
+  const hand = await page.evaluate(async () => {
+    const v = (await window.studio).view;
+    return v.skinned.right?.mesh.visible
+      ? `skinned hand, ${v.skinned.right.mesh.geometry.attributes.position.count} vertices`
+      : 'capsule hand';
+  });
+  console.log(`renderer: ${renderer}; browser ${version}; ${hand}; ${lat.length} slider inputs`);
   console.log(`slider input -> rendered frame: p50 ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, ` +
               `max ${lat[lat.length - 1].toFixed(1)} ms (goal p95 <= 16 ms)`);
 } finally {
