@@ -38,16 +38,7 @@ EMSCRIPTEN_KEEPALIVE const char* hs_model_json() {
   using namespace handshape;
   const HandModel& model = HandModel::standard();
   nlohmann::json j = modelJson(model);
-  nlohmann::json controls = nlohmann::json::array();
-  for (int i = 0; i < kControlCount; ++i) {
-    const auto c = static_cast<Control>(i);
-    const RangeDeg r = controlRange(model.limits(), c);
-    controls.push_back({{"name", name(c)},
-                        {"min", r.min},
-                        {"max", r.max},
-                        {"neutral", get(HandshapeControls{}, c)}});
-  }
-  j["controls"] = std::move(controls);
+  j["controls"] = controlSlidersJson(model);
   nlohmann::json bodies = nlohmann::json::array();
   for (std::string_view b : kBodyNames) bodies.push_back(b);
   j["body_names"] = std::move(bodies);

@@ -130,4 +130,17 @@ json modelJson(const HandModel& model) {
   return j;
 }
 
+nlohmann::json controlSlidersJson(const HandModel& model) {
+  nlohmann::json controls = nlohmann::json::array();
+  for (int i = 0; i < kControlCount; ++i) {
+    const auto c = static_cast<Control>(i);
+    const RangeDeg r = controlRange(model.limits(), c);
+    controls.push_back({{"name", name(c)},
+                        {"min", r.min},
+                        {"max", r.max},
+                        {"neutral", get(HandshapeControls{}, c)}});
+  }
+  return controls;
+}
+
 }  // namespace handshape

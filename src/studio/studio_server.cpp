@@ -446,17 +446,8 @@ struct StudioServer::Impl {
     });
     route("GET", "/api/model", [](auto&, auto& res, auto&) {
       const HandModel& model = HandModel::standard();
-      json controls = json::array();
-      for (int i = 0; i < kControlCount; ++i) {
-        const auto c = static_cast<Control>(i);
-        const RangeDeg r = controlRange(model.limits(), c);
-        controls.push_back({{"name", name(c)},
-                            {"min", r.min},
-                            {"max", r.max},
-                            {"neutral", get(HandshapeControls{}, c)}});
-      }
       json out = modelJson(model);
-      out["controls"] = std::move(controls);
+      out["controls"] = controlSlidersJson(model);
       sendJson(res, 200, out);
     });
     route("POST", "/api/pose", [this](const httplib::Request& req, auto& res, auto&) {

@@ -20,5 +20,8 @@ nlohmann::json poseJson(const JointAngles& angles, const HandPose& pose, const C
                         Side side);
 /// Geometry, rest frames, convergence twists q_i, limits and control ranges.
 nlohmann::json modelJson(const HandModel& model);
+/// The 16 controls in Control order, as the studio's sliders show them:
+/// [{"name": "thumb.spread", "min", "max", "neutral"}, ...], degrees.
+nlohmann::json controlSlidersJson(const HandModel& model);
 
 }  // namespace handshape
