@@ -17,11 +17,13 @@ struct Angles {
 // Azimuth toward the thumb side, elevation toward the fingers' side, degrees.
 Angles viewAngles(const ViewSettings& s) {
   switch (s.view) {
-    // Someone you sign with sees the palm from about 20 degrees off its
-    // normal (hands are rarely held square to the addressee) and from a
-    // little above (they look slightly down at a hand held at chest height).
+    // Someone you sign with sees the palm a little off its normal (hands are
+    // rarely held square to the addressee) and from a little above (they look
+    // slightly down at a hand held at chest height). 10 and 10 rather than
+    // 20 and 12: MediaPipe detects 43 of the library's 71 handshapes against
+    // 39 (docs/mediapipe-check.md).
     case View::Signer:
-      return {20, 12};
+      return {10, 10};
     case View::Palm:
       return {0, 0};
     case View::Back:
