@@ -28,7 +28,7 @@ set(model_sources
   model/hand_model.cpp
   controls/controls.cpp
   kinematics/forward_kinematics.cpp kinematics/landmarks_batch.cpp
-  formats/handshape_json.cpp formats/pose_json.cpp)
+  formats/handshape_json.cpp formats/json_text.cpp formats/pose_json.cpp)
 list(TRANSFORM model_sources PREPEND ${HANDSHAPE_ROOT}/src/)
 
 add_executable(handshape_model handshape_wasm.cpp ${model_sources})

@@ -1,5 +1,6 @@
 #include "handshape/formats/handshape_json.h"
 
+#include "json_text.h"
 #include <cmath>
 #include <string>
 
@@ -94,23 +95,9 @@ Result<Handshape> handshapeFromJson(const json& value) {
 }
 
 Result<Handshape> parseHandshape(std::string_view text) {
-  json value;
-  try {
-    value = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    // e.byte is the 1-based offset where parsing stopped.
-    std::string what = e.what();
-    const auto colon = what.rfind(": ");
-    return Error{"invalid JSON at byte " + std::to_string(e.byte) + ": " +
-                 (colon == std::string::npos ? what : what.substr(colon + 2))};
-  } catch (const json::exception& e) {
-    // e.g. out_of_range 406: a number too large for a double ("1e400").
-    std::string what = e.what();
-    const auto bracket = what.find("] ");
-    return Error{"invalid JSON: " +
-                 (bracket == std::string::npos ? what : what.substr(bracket + 2))};
-  }
-  return handshapeFromJson(value);
+  Result<json> value = detail::parseJsonText(text);
+  if (!value) return Error{value.error()};
+  return handshapeFromJson(value.value());
 }
 
 json toJson(const Handshape& h) {

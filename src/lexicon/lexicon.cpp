@@ -278,6 +278,22 @@ struct Lexicon::Impl {
     }
   }
 
+  // Revision `number` of a sign, or NotFound. The caller holds the mutex.
+  LexiconResult<Revision> revision(std::int64_t sign_id, int number) const {
+    Statement s(db, std::string("SELECT ") + kRevisionColumns +
+                        " FROM revisions WHERE sign_id = ?1 AND number = ?2");
+    if (!s.prepared()) return storageError("reading revision", s.prepareCode());
+    s.bind(1, sign_id);
+    s.bind(2, number);
+    LexiconResult<std::vector<Revision>> rows = readAll(s, "reading revision");
+    if (!rows) return rows.failure();
+    if (rows.value().empty())
+      return LexiconError{
+          LexiconErrorKind::NotFound,
+          "sign " + std::to_string(sign_id) + " has no revision " + std::to_string(number)};
+    return rows.value().front();
+  }
+
   LexiconResult<Revision> latest(std::int64_t sign_id) const {
     Statement s(db, std::string("SELECT ") + kRevisionColumns +
                         " FROM revisions WHERE sign_id = ?1 ORDER BY number DESC LIMIT 1");
@@ -481,18 +497,9 @@ LexiconResult<Revision> Lexicon::restoreRevision(std::int64_t sign_id, int numbe
   if (tx.beginCode() != SQLITE_OK) return impl_->storageError("starting a write", tx.beginCode());
   LexiconResult<Revision> last = impl_->latest(sign_id);
   if (!last) return last;
-  Statement s(impl_->db, std::string("SELECT ") + kRevisionColumns +
-                             " FROM revisions WHERE sign_id = ?1 AND number = ?2");
-  if (!s.prepared()) return impl_->storageError("reading revision", s.prepareCode());
-  s.bind(1, sign_id);
-  s.bind(2, number);
-  LexiconResult<std::vector<Revision>> rows = impl_->readAll(s, "reading revision");
-  if (!rows) return rows.failure();
-  if (rows.value().empty())
-    return LexiconError{
-        LexiconErrorKind::NotFound,
-        "sign " + std::to_string(sign_id) + " has no revision " + std::to_string(number)};
-  Revision r = rows.value().front();
+  LexiconResult<Revision> old = impl_->revision(sign_id, number);
+  if (!old) return old;
+  Revision r = std::move(old).value();
   r.number = last.value().number + 1;
   r.created_at.clear();
   r.deleted = false;
@@ -511,18 +518,7 @@ LexiconResult<Revision> Lexicon::current(std::int64_t sign_id) const {
 
 LexiconResult<Revision> Lexicon::revision(std::int64_t sign_id, int number) const {
   std::lock_guard lock(impl_->mutex);
-  Statement s(impl_->db, std::string("SELECT ") + kRevisionColumns +
-                             " FROM revisions WHERE sign_id = ?1 AND number = ?2");
-  if (!s.prepared()) return impl_->storageError("reading revision", s.prepareCode());
-  s.bind(1, sign_id);
-  s.bind(2, number);
-  LexiconResult<std::vector<Revision>> rows = impl_->readAll(s, "reading revision");
-  if (!rows) return rows.failure();
-  if (rows.value().empty())
-    return LexiconError{
-        LexiconErrorKind::NotFound,
-        "sign " + std::to_string(sign_id) + " has no revision " + std::to_string(number)};
-  return rows.value().front();
+  return impl_->revision(sign_id, number);
 }
 
 LexiconResult<std::vector<Revision>> Lexicon::history(std::int64_t sign_id) const {

@@ -2,6 +2,7 @@
 
 #include "handshape/library/library_entry.h"
 
+#include "../formats/json_text.h"
 #include <array>
 #include <cmath>
 #include <initializer_list>
@@ -409,16 +410,9 @@ Result<LibraryFile> libraryFileFromJson(const json& value) {
 }
 
 Result<LibraryFile> parseLibraryFile(std::string_view text) {
-  json value;
-  try {
-    value = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    const auto colon = what.rfind(": ");
-    return Error{"invalid JSON at byte " + std::to_string(e.byte) + ": " +
-                 (colon == std::string::npos ? what : what.substr(colon + 2))};
-  }
-  return libraryFileFromJson(value);
+  Result<json> value = detail::parseJsonText(text);
+  if (!value) return Error{value.error()};
+  return libraryFileFromJson(value.value());
 }
 
 ordered_json toJson(const LibraryEntry& e) {
