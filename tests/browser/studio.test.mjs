@@ -49,7 +49,9 @@ async function tipToSkinDistances(page) {
     const skinned = view.skinned[view.left ? 'left' : 'right'];
     if (!skinned || !skinned.mesh.visible) return null;
     const mesh = skinned.mesh;
-    mesh.updateMatrixWorld(true);
+    // The bones' world matrices as the next frame will draw them (the bones
+    // hang under the scene, not under the mesh).
+    view.scene.updateMatrixWorld(true);
     mesh.skeleton.update();
     const pos = mesh.geometry.attributes.position;
     const V = mesh.position.constructor;

@@ -64,7 +64,14 @@ class StudioApi : public ::testing::Test {
     ASSERT_TRUE(s.ok()) << s.error();
   }
 
-  httplib::Client client() const { return httplib::Client("127.0.0.1", server_->port()); }
+  // A client that waits as long as a loaded machine needs (httplib's default
+  // read timeout is 5 s; 16 writers queue behind one lexicon).
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", server_->port());
+    c.set_read_timeout(60, 0);
+    c.set_write_timeout(60, 0);
+    return c;
+  }
 
   // A request; returns status and parsed body (null if not JSON).
   struct Reply {
@@ -509,7 +516,12 @@ TEST_F(StudioApi, ManyClientsAtOnce) {
       for (int i = 0; i < kEach; ++i) {
         json body = signBody("C" + std::to_string(t) + "-" + std::to_string(i));
         httplib::Result r = c.Post("/api/signs", body.dump(), "application/json");
-        if (r && r->status == 201) ++created;
+        if (r && r->status == 201)
+          ++created;
+        else
+          ADD_FAILURE() << "POST /api/signs: "
+                        << (r ? std::to_string(r->status) + " " + r->body
+                              : httplib::to_string(r.error()));
         httplib::Result list = c.Get("/api/signs?q=c");
         EXPECT_TRUE(list && list->status == 200);
       }
