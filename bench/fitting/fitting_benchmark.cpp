@@ -77,12 +77,17 @@ void BM_FitCold(benchmark::State& state) {
   const Fitter fitter(HandModel::standard(), options);
   const Frames& f = frames(options.residual);
   std::size_t i = 0;
+  double iterations = 0;
   for (auto _ : state) {
     HandFit fit = fitter.fit(f.cold[i]);
+    iterations += fit.report.iterations;
     benchmark::DoNotOptimize(fit);
     i = (i + 1) % f.cold.size();
   }
   state.SetItemsProcessed(state.iterations());
+  // Solver iterations per frame: the work, independent of the machine's load.
+  state.counters["solver_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
   state.SetLabel(options.residual == FitResidual::Positions ? "positions" : "bone_directions");
 }
 
@@ -92,12 +97,17 @@ void BM_FitWarm(benchmark::State& state) {
   const Fitter fitter(HandModel::standard(), options);
   const Frames& f = frames(options.residual);
   std::size_t i = 1;
+  double iterations = 0;
   for (auto _ : state) {
     HandFit fit = fitter.fit(f.sequence[i], &f.previous[i]);
+    iterations += fit.report.iterations;
     benchmark::DoNotOptimize(fit);
     i = i + 1 < f.sequence.size() ? i + 1 : 1;
   }
   state.SetItemsProcessed(state.iterations());
+  // Solver iterations per frame: the work, independent of the machine's load.
+  state.counters["solver_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
   state.SetLabel(options.residual == FitResidual::Positions ? "positions" : "bone_directions");
 }
 
@@ -137,12 +147,17 @@ void BM_FitRecording(benchmark::State& state) {
   const Fitter fitter(HandModel::standard(), FitOptions::mediaPipe());
   const RealFrames& r = realFrames();
   std::size_t i = 1;
+  double iterations = 0;
   for (auto _ : state) {
     HandFit fit = fitter.fit(r.frames[i], warm ? &r.previous[i] : nullptr);
+    iterations += fit.report.iterations;
     benchmark::DoNotOptimize(fit);
     i = i + 1 < r.frames.size() ? i + 1 : 1;
   }
   state.SetItemsProcessed(state.iterations());
+  // Solver iterations per frame: the work, independent of the machine's load.
+  state.counters["solver_iterations"] =
+      benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
   state.SetLabel(warm ? "recording, warm" : "recording, cold");
 }
 

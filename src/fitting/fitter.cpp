@@ -1,4 +1,4 @@
-// The landmark fitter (docs/fitting.md): Ceres Levenberg-Marquardt over the
+// The landmark fitter (docs/fitting.md): Ceres' trust-region solver over the
 // 16 controls (bounded by their ranges, controls.h controlRange), a rigid
 // transform (unit quaternion on Ceres' QuaternionManifold, translation in mm)
 // and a uniform scale (bounded by FitOptions' hand-length range).
@@ -20,6 +20,7 @@
 #include "residuals.h"
 #include <algorithm>
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/iteration_callback.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
@@ -60,6 +61,7 @@ struct State {
   double thumb[4] = {10, 0, 0, 0};
   double fingers[4][3] = {};
   double* chain(int c) { return c == 0 ? thumb : fingers[c - 1]; }
+  const double* chain(int c) const { return c == 0 ? thumb : fingers[c - 1]; }
 };
 
 State stateFrom(const HandshapeControls& controls, const Mat3& rotation, const Vec3& t, double s) {
@@ -444,8 +446,170 @@ HandFit Fitter::coldStart(const ObservedLandmarks& observed) const {
 
 namespace {
 
-// Builds the bounded problem for one frame and runs Levenberg-Marquardt from
-// `st`, leaving the solution in `st`.
+// The controls' bounds as an active set.
+//
+// Ceres keeps a bounded parameter in range by clamping the step (its Plus
+// projects onto the bounds), but judges the step by the decrease its
+// quadratic model predicted for the unclamped one. A control pressing
+// against its limit (a hook at 0, a thumb MCP at 55) therefore makes every
+// step look worse than predicted: the trust region shrinks and the other
+// controls crawl, 20-30 iterations where 3-5 do (docs/fitting.md, "Bounds").
+// So a control at a bound whose cost gradient points out of its range is
+// held there (SubsetManifold) while the rest are solved; a solve stops early
+// when a free control reaches a bound, and every held control is checked
+// again at the solution and released if its gradient points back into the
+// range. The result is a KKT point of the bounded problem, as Ceres' own
+// bounds would give, reached in fewer iterations.
+
+// Which controls of each chain are held at a bound.
+using HeldControls = std::array<std::array<bool, 4>, 5>;
+
+int controlIndex(int chain, int k) { return chain == 0 ? k : 4 + 3 * (chain - 1) + k; }
+int chainSize(int chain) { return chain == 0 ? 4 : 3; }
+
+// The cost's gradient with respect to one chain's controls, and the
+// diagonal of its Gauss-Newton Hessian: only that chain's residual block
+// depends on them, so they are J^T r and the squared column norms of J.
+struct ChainSlope {
+  std::array<double, 4> gradient{};
+  std::array<double, 4> curvature{};
+};
+
+ChainSlope chainSlope(const ceres::CostFunction& cost, const State& st, int chain) {
+  const int n = chainSize(chain);
+  double residuals[9];
+  double jacobian[9 * 4];
+  const double* params[4] = {st.q, st.t, st.s, st.chain(chain)};
+  double* jacobians[4] = {nullptr, nullptr, nullptr, jacobian};
+  ChainSlope slope;
+  if (!cost.Evaluate(params, residuals, jacobians)) return slope;
+  for (int k = 0; k < n; ++k)
+    for (int r = 0; r < 9; ++r) {
+      const double j = jacobian[r * n + k];
+      slope.gradient[static_cast<std::size_t>(k)] += j * residuals[r];
+      slope.curvature[static_cast<std::size_t>(k)] += j * j;
+    }
+  return slope;
+}
+
+// The held set at st: every control at a bound whose gradient points out of
+// its range (moving into the range would raise the cost to first order).
+// *release_gain (if given) estimates what releasing the controls of `held`
+// that no longer push outward would gain: Σ g² / (2 H), the decrease of a
+// Newton step along each alone.
+HeldControls heldAt(const JointLimits& limits,
+                    const std::array<const ceres::CostFunction*, 5>& chain_costs, const State& st,
+                    const HeldControls& held = {}, double* release_gain = nullptr) {
+  HeldControls next{};
+  double gain = 0;
+  for (int chain = 0; chain < 5; ++chain) {
+    const auto c = static_cast<std::size_t>(chain);
+    const double* x = st.chain(chain);
+    std::optional<ChainSlope> slope;
+    for (int k = 0; k < chainSize(chain); ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const RangeDeg r = controlRange(limits, static_cast<Control>(controlIndex(chain, k)));
+      const bool at_min = x[k] <= r.min, at_max = x[k] >= r.max;
+      if (!at_min && !at_max) continue;
+      if (!slope) slope = chainSlope(*chain_costs[c], st, chain);
+      const double g = slope->gradient[i];
+      next[c][i] = (at_min && g > 0) || (at_max && g < 0);
+      if (held[c][i] && !next[c][i] && slope->curvature[i] > 0)
+        gain += g * g / (2.0 * slope->curvature[i]);
+    }
+  }
+  if (release_gain != nullptr) *release_gain = gain;
+  return next;
+}
+
+// Stops a solve when a control that is not held reaches a bound: from there
+// Ceres would crawl (see above) until the held set is updated.
+class StopAtNewBound : public ceres::IterationCallback {
+ public:
+  StopAtNewBound(const JointLimits& limits, const HeldControls& held, const State& st)
+      : limits_(limits), held_(held), st_(st) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    for (int chain = 0; chain < 5; ++chain) {
+      const double* x = st_.chain(chain);
+      for (int k = 0; k < chainSize(chain); ++k) {
+        if (held_[static_cast<std::size_t>(chain)][static_cast<std::size_t>(k)]) continue;
+        const RangeDeg r = controlRange(limits_, static_cast<Control>(controlIndex(chain, k)));
+        if (x[k] <= r.min || x[k] >= r.max) {
+          stopped_ = true;
+          return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+        }
+      }
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  const JointLimits& limits_;
+  const HeldControls& held_;
+  const State& st_;  // Ceres updates it every iteration (update_state_every_iteration)
+  bool stopped_ = false;
+};
+
+void applyHeld(ceres::Problem& problem, State& st, const HeldControls& held) {
+  for (int chain = 0; chain < 5; ++chain) {
+    const int n = chainSize(chain);
+    std::vector<int> fixed;
+    for (int k = 0; k < n; ++k)
+      if (held[static_cast<std::size_t>(chain)][static_cast<std::size_t>(k)]) fixed.push_back(k);
+    double* block = st.chain(chain);
+    if (static_cast<int>(fixed.size()) == n) {
+      problem.SetManifold(block, nullptr);
+      problem.SetParameterBlockConstant(block);
+      continue;
+    }
+    problem.SetParameterBlockVariable(block);
+    problem.SetManifold(block, fixed.empty() ? nullptr : new ceres::SubsetManifold(n, fixed));
+  }
+}
+
+// Solves `problem` (whose chain blocks are st's) with the bounds handled as
+// an active set (see above). `summary` is the last solve's, with the first
+// solve's initial cost and the iterations of all.
+void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
+                           const JointLimits& limits,
+                           const std::array<const ceres::CostFunction*, 5>& chain_costs, State& st,
+                           ceres::Solver::Summary& summary) {
+  // At most this many updates of the held set; the last solve runs to
+  // convergence whatever it touches (Ceres' clamping still keeps it in range).
+  constexpr int kMaxRounds = 6;
+  HeldControls held = heldAt(limits, chain_costs, st);
+  double initial_cost = 0;
+  int successful = 0, unsuccessful = 0;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    applyHeld(problem, st, held);
+    const bool last = round + 1 == kMaxRounds;
+    StopAtNewBound stop(limits, held, st);
+    so.callbacks.clear();
+    so.update_state_every_iteration = !last;
+    if (!last) so.callbacks.push_back(&stop);
+    so.max_num_iterations = std::max(1, so.max_num_iterations - successful - unsuccessful);
+    ceres::Solve(so, &problem, &summary);
+    if (round == 0) initial_cost = summary.initial_cost;
+    successful += summary.num_successful_steps;
+    unsuccessful += summary.num_unsuccessful_steps;
+    if (!summary.IsSolutionUsable()) break;
+    double release_gain = 0;
+    const HeldControls next = heldAt(limits, chain_costs, st, held, &release_gain);
+    // A solve that converged with this held set is done unless releasing a
+    // control would lower the cost by more than the solver's own tolerance.
+    if (!stop.stopped() && release_gain <= so.function_tolerance * summary.final_cost) break;
+    held = next;
+  }
+  summary.initial_cost = initial_cost;
+  summary.num_successful_steps = successful;
+  summary.num_unsuccessful_steps = unsuccessful;
+}
+
+// Builds the bounded problem for one frame and solves it from `st` (dogleg,
+// the bounds as an active set), leaving the solution in `st`.
 // With `alternative`, starts from whichever of `st` and it has the lower
 // cost, and returns true if that was the alternative.
 bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f, State& st,
@@ -502,6 +666,7 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   }
 
   // Chains: positions, or bone directions at the model's bone lengths.
+  std::array<const ceres::CostFunction*, 5> chain_costs{};
   for (int chain = 0; chain < 5; ++chain) {
     const int l0 = chainFirstLandmark(chain);
     std::array<double, 3> lengths{};
@@ -542,8 +707,9 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       r.target = target;
       r.sqrt_weight = sqrt_weight;
       r.huber_scale = huber;
-      problem.AddResidualBlock(new fitting::ChainCost<true>(r), nullptr, st.q, st.t, st.s,
-                               st.thumb);
+      auto* cost = new fitting::ChainCost<true>(r);
+      chain_costs[0] = cost;
+      problem.AddResidualBlock(cost, nullptr, st.q, st.t, st.s, st.thumb);
     } else {
       ChainResidual<false> r;
       r.finger = &model.finger(kFingers[static_cast<std::size_t>(chain - 1)]);
@@ -552,8 +718,9 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       r.target = target;
       r.sqrt_weight = sqrt_weight;
       r.huber_scale = huber;
-      problem.AddResidualBlock(new fitting::ChainCost<false>(r), nullptr, st.q, st.t, st.s,
-                               st.chain(chain));
+      auto* cost = new fitting::ChainCost<false>(r);
+      chain_costs[static_cast<std::size_t>(chain)] = cost;
+      problem.AddResidualBlock(cost, nullptr, st.q, st.t, st.s, st.chain(chain));
     }
   }
 
@@ -574,7 +741,16 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // Dogleg: with the bounds as an active set it costs the same as
+  // Levenberg-Marquardt within 10%, a little less on warm frames, which are
+  // what sequences fit (docs/fitting.md, "Solver").
+  so.trust_region_strategy_type = ceres::DOGLEG;
+  // The first trust region, in Ceres' Jacobi-scaled parameters. Ceres'
+  // default, 1e4, makes the first step a full Gauss-Newton step; from there
+  // two shapes of the missing-landmark test ended in another minimum, with
+  // dogleg and with LM. Radii from 1 to 30 recovered them all and gave the
+  // same noise figures.
+  so.initial_trust_region_radius = 10.0;
   // 24 parameters: the dense normal equations are the cheapest exact solve.
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   // With bounds, Ceres by default line-searches along the projected step,
@@ -588,7 +764,7 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  ceres::Solve(so, &problem, &summary);
+  solveWithActiveBounds(problem, so, limits, chain_costs, st, summary);
   return took_alternative;
 }
 

@@ -233,11 +233,14 @@ class ChainCost : public ceres::SizedCostFunction<9, 4, 3, 1, ChainResidual<kThu
   explicit ChainCost(const ChainResidual<kThumb>& data) : data_(data) {}
 
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    // Residuals alone (the solver's cost of a candidate step): the functor
+    // in plain doubles, without the Jets.
+    if (jacobians == nullptr) return data_(params[0], params[1], params[2], params[3], residuals);
     using JN = ceres::Jet<double, kN>;
     const double* q = params[0];
     const Vec3 t(params[1][0], params[1][1], params[1][2]);
     const double s = params[2][0];
-    const bool want = jacobians != nullptr;
+    const bool want = true;
     std::array<JN, static_cast<std::size_t>(kN)> controls;
     for (int i = 0; i < kN; ++i) controls[static_cast<std::size_t>(i)] = JN(params[3][i], i);
     ChainLandmarks<JN> chain;

@@ -1,8 +1,9 @@
 #pragma once
 // Fitting the 16 controls, the hand's rigid pose and its size to observed
-// landmarks (docs/fitting.md). The solver is Ceres (Levenberg-Marquardt with
-// bounds); the Jacobians come from automatic differentiation through the
-// templated kinematics (fitting/templated_kinematics.h).
+// landmarks (docs/fitting.md). The solver is Ceres (trust region, dogleg,
+// the bounds as an active set); the Jacobians come from automatic
+// differentiation through the templated kinematics
+// (fitting/templated_kinematics.h).
 //
 //   Fitter fitter(HandModel::standard(), options);
 //   HandFit first = fitter.fit(frame0);              // cold start
@@ -90,8 +91,10 @@ struct FitOptions {
   /// function_tolerance). The last iterations before 1e-7 zigzag along the
   /// correlations' kinks (PIP = max(bend - 90, hook)) and change the fitted
   /// landmarks by less than 0.01 mm in the median (docs/fitting.md); 1e-4
-  /// stops before them. Noise-free data still converge fully: their cost
-  /// falls by large factors until the parameters settle.
+  /// stops before them. 1e-3 saves another quarter of the iterations but
+  /// stops some fits early in a slow valley (docs/fitting.md, "Solver").
+  /// Noise-free data still converge fully: their cost falls by large factors
+  /// until the parameters settle.
   double function_tolerance = 1e-4;
   /// Relative step size below which the solver stops (Ceres parameter_tolerance).
   double parameter_tolerance = 1e-8;

@@ -22,6 +22,11 @@ const HandModel& model() { return HandModel::standard(); }
 constexpr double kRecoveryDeg = 1.0;         // noise-free control recovery
 constexpr double kNoisyMedianErrorMm = 4.0;  // σ = 5 mm: median joint-centre error
 constexpr double kNoiseSigmaMm = 5.0;
+// Mean solver iterations per noisy cold fit. Library shapes put many controls
+// on a limit (hooks at 0, a thumb MCP at 55). With Ceres' bounds alone (and
+// Levenberg-Marquardt) this set took 17.8; with the bounds as an active set
+// and dogleg it takes 12.0 (docs/fitting.md, "Solver").
+constexpr double kNoisyMeanIterations = 14.0;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -166,6 +171,39 @@ TEST(Fitter, MedianJointCentreErrorWithFiveMillimetreNoise) {
   // Every landmark, tips included, must still beat the raw observations
   // (median |noise| = 1.54 σ = 7.7 mm) by a wide margin.
   EXPECT_LT(median(all), 0.6 * 1.54 * kNoiseSigmaMm);
+}
+
+TEST(Fitter, ControlsOnTheirLimitsDoNotSlowTheFit) {
+  // The same frames as the noise test. Ceres clamps a step that leaves the
+  // bounds but judges it by the unclamped step's predicted decrease, so a
+  // control pressing on its limit used to shrink the trust region and make
+  // the other controls crawl (fitter.cpp, "active set").
+  std::mt19937 rng(23);
+  const Fitter fitter(model());
+  const std::vector<NamedHandshape> shapes = testing::libraryHandshapes();
+  double iterations = 0;
+  int fits = 0, at_limit = 0;
+  const JointLimits& limits = model().limits();
+  for (int k = 0; k < 4; ++k)
+    for (const NamedHandshape& shape : shapes) {
+      const SyntheticHand truth = testing::syntheticHand(model(), shape.controls, rng);
+      const HandFit fit = fitter.fit(testing::observe(truth, kNoiseSigmaMm, rng));
+      ASSERT_TRUE(fit.report.usable()) << fit.report.message;
+      iterations += fit.report.iterations;
+      ++fits;
+      for (int c = 0; c < kControlCount; ++c) {
+        const auto id = static_cast<Control>(c);
+        const double v = get(fit.controls, id);
+        const RangeDeg r = controlRange(limits, id);
+        EXPECT_TRUE(v >= r.min && v <= r.max) << shape.name << " " << name(id) << " = " << v;
+        if (v == r.min || v == r.max) ++at_limit;
+      }
+    }
+  const double mean = iterations / fits;
+  RecordProperty("mean_iterations", std::to_string(mean));
+  RecordProperty("controls_at_a_limit", std::to_string(at_limit));
+  EXPECT_GT(at_limit, fits) << "the set should exercise the bounds";
+  EXPECT_LE(mean, kNoisyMeanIterations);
 }
 
 TEST(Fitter, MissingLandmarksAreIgnoredAndReportedAsMissing) {
