@@ -356,6 +356,65 @@ TEST(Fitter, WarmStartsFollowASequence) {
   }
 }
 
+TEST(Fitter, WarmStartsFollowAFingerAcrossTheBendHookKink) {
+  // Every finger goes from the hook's side of PIP = max(bend - 90, hook)
+  // (bend 90, hook 60: PIP 60, DIP 40) to the bend's side (bend 150, hook 10:
+  // PIP 60, DIP 6.7), crossing the kink mid-sequence, where the cost is flat
+  // in bend. Each frame is warm-started from the last; every one must be
+  // found again, without noise and with σ = 1 mm.
+  for (const double sigma : {0.0, 1.0}) {
+    std::mt19937 rng(31);
+    HandshapeControls from, to;
+    for (Finger f : kFingers) {
+      from.finger(f) = {0.0, 90.0, 60.0};
+      to.finger(f) = {0.0, 150.0, 10.0};
+    }
+    const SyntheticHand start = testing::syntheticHand(model(), from, rng);
+    std::vector<SyntheticHand> truths;
+    std::vector<ObservedLandmarks> frames;
+    for (int i = 0; i < 24; ++i) {
+      const double u = i / 23.0;
+      SyntheticHand h = start;
+      for (int c = 0; c < kControlCount; ++c)
+        set(h.controls, static_cast<Control>(c),
+            (1 - u) * get(from, static_cast<Control>(c)) + u * get(to, static_cast<Control>(c)));
+      HandFit t;
+      t.controls = h.controls;
+      t.root = h.root;
+      t.scale = h.scale;
+      h.landmarks = t.landmarks(model(), Side::Right);
+      truths.push_back(h);
+      frames.push_back(testing::observe(h, sigma, rng));
+    }
+    const std::vector<HandFit> warm = fitSequence(Fitter(model()), frames);
+    const JointLimits& limits = model().limits();
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      ASSERT_TRUE(warm[i].report.usable());
+      const std::string what = "frame " + std::to_string(i) + " σ " + std::to_string(sigma);
+      if (sigma == 0) {
+        // The joint angles the landmarks determine: PIP and DIP. On the wrong
+        // side of the kink the fit keeps DIP = 2/3 PIP, 40° where the truth
+        // ends at 6.7°.
+        for (Finger f : kFingers) {
+          const FingerJoints a = fingerJoints(limits, warm[i].controls.finger(f));
+          const FingerJoints b = fingerJoints(limits, truths[i].controls.finger(f));
+          EXPECT_NEAR(toDegrees(a.pip), toDegrees(b.pip), kRecoveryDeg) << what << " PIP";
+          EXPECT_NEAR(toDegrees(a.dip), toDegrees(b.dip), kRecoveryDeg) << what << " DIP";
+        }
+        continue;
+      }
+      // With noise the angles scatter by several degrees, but the truth is a
+      // feasible pose: a fit that found the right branch costs no more than
+      // the truth does (½ Σ |observed - true|², all inside the Huber knee).
+      double truth_cost = 0;
+      for (std::size_t l = 0; l < kLandmarkCount; ++l)
+        truth_cost += 0.5 * (frames[i].positions_mm[l] - truths[i].landmarks[l]).squaredNorm();
+      EXPECT_LE(warm[i].report.final_cost, truth_cost)
+          << what << ": " << warm[i].report.briefReport();
+    }
+  }
+}
+
 TEST(Fitter, BoneDirectionsIgnoreAMediaPipeLikeSkeleton) {
   // MediaPipe's knuckles sit wider than the MCP centres and its phalanges have
   // other proportions (docs/fitting.md). Distort joint-centre landmarks that
