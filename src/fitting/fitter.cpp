@@ -522,6 +522,26 @@ HeldControls heldAt(const JointLimits& limits,
   return next;
 }
 
+// The cost at st (½ Σ of the squared residuals of every block), straight
+// from the residual blocks.
+double costAt(const ceres::CostFunction* palm_cost,
+              const std::array<const ceres::CostFunction*, 5>& chain_costs, const State& st) {
+  double residuals[18];
+  double cost = 0;
+  auto add = [&](const ceres::CostFunction& f, const double* const* params) {
+    const bool ok = f.Evaluate(params, residuals, nullptr);
+    HANDSHAPE_ASSERT(ok, "the residual blocks always evaluate");
+    for (int i = 0; i < f.num_residuals(); ++i) cost += 0.5 * residuals[i] * residuals[i];
+  };
+  const double* palm_params[3] = {st.q, st.t, st.s};
+  add(*palm_cost, palm_params);
+  for (int chain = 0; chain < 5; ++chain) {
+    const double* params[4] = {st.q, st.t, st.s, st.chain(chain)};
+    add(*chain_costs[static_cast<std::size_t>(chain)], params);
+  }
+  return cost;
+}
+
 // Stops a solve when a control that is not held reaches a bound: from there
 // Ceres would crawl (see above) until the held set is updated.
 class StopAtNewBound : public ceres::IterationCallback {
@@ -652,6 +672,7 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   }
 
   // Palm landmarks: positions.
+  const ceres::CostFunction* palm_cost = nullptr;
   {
     const std::array<Vec3, kLandmarkCount> rest = modelLandmarks(model, HandshapeControls{});
     PalmResidual palm;
@@ -662,7 +683,9 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       palm.sqrt_weight[i] = std::sqrt(f.w[l]);
     }
     palm.huber_scale = huber;
-    problem.AddResidualBlock(new fitting::PalmCost(palm), nullptr, st.q, st.t, st.s);
+    auto* cost = new fitting::PalmCost(palm);
+    palm_cost = cost;
+    problem.AddResidualBlock(cost, nullptr, st.q, st.t, st.s);
   }
 
   // Chains: positions, or bone directions at the model's bone lengths.
@@ -726,17 +749,11 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
 
   bool took_alternative = false;
   if (alternative != nullptr) {
-    // The parameter blocks are st's arrays: evaluate at st, then at the
-    // alternative copied into them, and keep the cheaper.
-    double cost_st = 0, cost_alt = 0;
-    problem.Evaluate(ceres::Problem::EvaluateOptions{}, &cost_st, nullptr, nullptr, nullptr);
-    const State saved = st;
+    // Start from the cheaper; st's arrays are the problem's parameter blocks.
     State alt = *alternative;
     clampState(alt);
-    st = alt;
-    problem.Evaluate(ceres::Problem::EvaluateOptions{}, &cost_alt, nullptr, nullptr, nullptr);
-    took_alternative = cost_alt < cost_st;
-    if (!took_alternative) st = saved;
+    took_alternative = costAt(palm_cost, chain_costs, alt) < costAt(palm_cost, chain_costs, st);
+    if (took_alternative) st = alt;
   }
 
   ceres::Solver::Options so;
