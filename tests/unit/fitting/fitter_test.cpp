@@ -43,6 +43,25 @@ std::vector<double> landmarkErrors(const HandFit& fit, const SyntheticHand& trut
   return e;
 }
 
+// (1 - u) from + u to, control by control.
+HandshapeControls blend(const HandshapeControls& from, const HandshapeControls& to, double u) {
+  HandshapeControls out;
+  for (int c = 0; c < kControlCount; ++c) {
+    const auto id = static_cast<Control>(c);
+    set(out, id, (1 - u) * get(from, id) + u * get(to, id));
+  }
+  return out;
+}
+
+// Recomputes h's world landmarks from its controls, root and scale.
+void updateLandmarks(SyntheticHand& h) {
+  HandFit t;
+  t.controls = h.controls;
+  t.root = h.root;
+  t.scale = h.scale;
+  h.landmarks = t.landmarks(model(), h.side);
+}
+
 // Controls that 21 landmarks determine are recovered to `tol` degrees. Where
 // they do not determine a control, the test checks what they do determine:
 // - bend beyond 90 with hook >= bend - 90: the MCP is at 90 and the PIP is the
@@ -325,17 +344,11 @@ TEST(Fitter, WarmStartsFollowASequence) {
   for (int i = 0; i < 30; ++i) {
     const double u = i / 29.0;
     SyntheticHand h = start;
-    for (int c = 0; c < kControlCount; ++c)
-      set(h.controls, static_cast<Control>(c),
-          (1 - u) * get(from, static_cast<Control>(c)) + u * get(to, static_cast<Control>(c)));
+    h.controls = blend(from, to, u);
     h.root.rotation =
         start.root.rotation * Eigen::AngleAxisd(0.6 * u, Vec3::UnitZ()).toRotationMatrix();
     h.root.translation += Vec3(100 * u, 0, -50 * u);
-    HandFit t;
-    t.controls = h.controls;
-    t.root = h.root;
-    t.scale = h.scale;
-    h.landmarks = t.landmarks(model(), Side::Right);
+    updateLandmarks(h);
     truths.push_back(h);
     frames.push_back(testing::observe(h, 0, rng));
   }
@@ -375,14 +388,8 @@ TEST(Fitter, WarmStartsFollowAFingerAcrossTheBendHookKink) {
     for (int i = 0; i < 24; ++i) {
       const double u = i / 23.0;
       SyntheticHand h = start;
-      for (int c = 0; c < kControlCount; ++c)
-        set(h.controls, static_cast<Control>(c),
-            (1 - u) * get(from, static_cast<Control>(c)) + u * get(to, static_cast<Control>(c)));
-      HandFit t;
-      t.controls = h.controls;
-      t.root = h.root;
-      t.scale = h.scale;
-      h.landmarks = t.landmarks(model(), Side::Right);
+      h.controls = blend(from, to, u);
+      updateLandmarks(h);
       truths.push_back(h);
       frames.push_back(testing::observe(h, sigma, rng));
     }
