@@ -52,8 +52,8 @@ const kGoalMedianError = 0.15;
 // Floors: just below what the full run reaches (docs/mediapipe-check.md), so
 // that a regression of the renders fails the test. MediaPipe's detections
 // near its threshold flip with small changes of the image, hence the margin.
-const kFloorDetectedShare = 0.55;
-const kFloorMedianError = 0.12;
+const kFloorDetectedShare = 0.70;
+const kFloorMedianError = 0.10;
 // Open handshapes MediaPipe misses today (docs/mediapipe-check.md): "4", its
 // thumb folded in front of the palm. Any other open miss fails the test.
 const kKnownOpenMisses = ['4'];

@@ -22,8 +22,11 @@ namespace handshape {
 struct RenderStyle {
   Eigen::Vector3f skin{0.80f, 0.58f, 0.47f};
   Eigen::Vector3f nail{0.88f, 0.66f, 0.62f};
-  Eigen::Vector3f background_top{0.93f, 0.94f, 0.96f};
-  Eigen::Vector3f background_bottom{0.80f, 0.82f, 0.86f};
+  /// A dark neutral grey gradient, as a studio backdrop: light skin stands
+  /// out against it (MediaPipe detects 52 of the library's 71 handshapes on
+  /// it against 43 on the former pale blue-grey, docs/mediapipe-check.md).
+  Eigen::Vector3f background_top{0.22f, 0.22f, 0.23f};
+  Eigen::Vector3f background_bottom{0.16f, 0.16f, 0.17f};
   /// Multisampling (1 = off). 4 is smooth at 512 px.
   int samples = 4;
 };
