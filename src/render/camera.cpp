@@ -121,10 +121,9 @@ Camera cameraAt(const Vec3& target, double radius, Side side, const ViewSettings
 
 Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height) {
   const double HL = model.handLength();
-  // The hand's middle: on the middle finger's line across (a thumb held out
-  // reaches as far from it as the fingertips do), a little below the
-  // knuckle line along the fingers.
-  return cameraAt(Vec3(0, 0, 0.45 * HL), s.frame_per_hl * HL, side, s, width, height);
+  // On the middle finger's line across (a thumb held out reaches as far from
+  // it as the fingertips do), below the knuckle line along the fingers.
+  return cameraAt(Vec3(0, 0, s.centre_per_hl * HL), s.frame_per_hl * HL, side, s, width, height);
 }
 
 Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height,

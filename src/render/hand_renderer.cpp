@@ -10,6 +10,12 @@ HandshapeRenderer::HandshapeRenderer(const HandModel& model, const HandMeshSetti
                                      std::unique_ptr<Renderer> renderer)
     : model_(model), mesh_settings_(mesh), renderer_(std::move(renderer)) {}
 
+HandMeshSettings HandshapeRenderer::defaultMeshSettings() {
+  HandMeshSettings s;
+  s.forearm_per_hl = 1.0;
+  return s;
+}
+
 Result<std::unique_ptr<HandshapeRenderer>> HandshapeRenderer::create(const HandModel& model,
                                                                      const HandMeshSettings& mesh) {
   std::string why;

@@ -52,11 +52,11 @@ const kGoalMedianError = 0.15;
 // Floors: just below what the full run reaches (docs/mediapipe-check.md), so
 // that a regression of the renders fails the test. MediaPipe's detections
 // near its threshold flip with small changes of the image, hence the margin.
-const kFloorDetectedShare = 0.70;
+const kFloorDetectedShare = 0.85;
 const kFloorMedianError = 0.10;
-// Open handshapes MediaPipe misses today (docs/mediapipe-check.md): "4", its
-// thumb folded in front of the palm. Any other open miss fails the test.
-const kKnownOpenMisses = ['4'];
+// Open handshapes MediaPipe misses today (docs/mediapipe-check.md): none.
+// Any open miss not listed here fails the test.
+const kKnownOpenMisses = [];
 
 function isOpen(shape) {
   return kFinger.every((f) => (shape[f]?.bend ?? 0) <= 20 && (shape[f]?.hook ?? 0) <= 20);
@@ -312,7 +312,8 @@ async function main() {
     console.log('\nFAILED: ' + failures.join('; '));
     process.exit(1);
   }
-  console.log(`\nPASSED: above the floors (open handshapes detected but ${kKnownOpenMisses.join(', ')}, ` +
+  const known = kKnownOpenMisses.length ? ` but ${kKnownOpenMisses.join(', ')}` : '';
+  console.log(`\nPASSED: above the floors (open handshapes detected${known}, ` +
               `>= ${100 * kFloorDetectedShare}% detected, ` +
               `median error <= ${kFloorMedianError}).`);
 }

@@ -41,9 +41,17 @@ struct ViewSettings {
   /// about 70 cm away.
   double fov_deg = 25;
   /// Zoom: radius of the sphere around the hand's centre that fills the image
-  /// height, as a fraction of hand length. 0.72 keeps a thumb held straight
-  /// out (L, Y) in the frame.
-  double frame_per_hl = 0.72;
+  /// height, as a fraction of hand length. At 1.05 the hand (wrist crease to
+  /// middle fingertip) is about half the image height with the forearm below
+  /// it, as hands are in photographs, and a thumb held straight out (L, Y)
+  /// stays well inside the frame. MediaPipe detects 64 of the library's 71
+  /// handshapes so framed against 52 at 0.72, where the hand filled ~70% of
+  /// the height (docs/mediapipe-check.md).
+  double frame_per_hl = 1.05;
+  /// The point the camera aims at (the image's centre): this far along the
+  /// middle finger's line from the wrist, as a fraction of hand length. Below
+  /// the hand's middle (0.45), so more forearm shows below the wrist.
+  double centre_per_hl = 0.38;
   /// Frame each pose on its own landmarks (centre and size of their bounding
   /// sphere, plus `fit_margin_per_hl`) instead of the fixed frame above, so
   /// that a fist fills the image as an open hand does. Off by default: one

@@ -17,9 +17,14 @@ namespace handshape {
 
 class HandshapeRenderer {
  public:
+  /// The mesh the renderer uses by default: the standard one with a forearm
+  /// long enough (1.0 HL below the wrist) to leave the default frame at the
+  /// bottom, so that its rounded end is never seen.
+  static HandMeshSettings defaultMeshSettings();
+
   /// Opens the GL context (fails without EGL/OpenGL). The model is copied.
-  static Result<std::unique_ptr<HandshapeRenderer>> create(const HandModel& model,
-                                                           const HandMeshSettings& mesh = {});
+  static Result<std::unique_ptr<HandshapeRenderer>> create(
+      const HandModel& model, const HandMeshSettings& mesh = defaultMeshSettings());
 
   struct Output {
     Image image;

@@ -43,7 +43,7 @@ Rendered render(Renderer& renderer, Side side, View view, int size) {
 }
 
 // Is pixel (x, y) the background? The background is a vertical gradient of
-// blue-greys; skin is much redder than blue.
+// neutral greys; skin is much redder than blue.
 bool isBackground(const Image& image, int x, int y) {
   const std::uint8_t* p = image.pixel(x, y);
   return static_cast<int>(p[0]) - static_cast<int>(p[2]) < 12;
@@ -77,13 +77,14 @@ TEST_F(RendererTest, LandmarksProjectOntoTheRenderedHand) {
     EXPECT_FALSE(isBackground(r.image, x, y)) << kLandmarkNames[static_cast<std::size_t>(l)];
   }
   // The corners are background, and the hand covers a plausible share of the
-  // image (the open hand fills roughly a third of the frame).
+  // image (in the default frame the open hand is about half the image height
+  // and covers roughly a ninth of it).
   EXPECT_TRUE(isBackground(r.image, 2, 2));
   EXPECT_TRUE(isBackground(r.image, 253, 2));
   int hand = 0;
   for (int y = 0; y < 256; ++y)
     for (int x = 0; x < 256; ++x) hand += isBackground(r.image, x, y) ? 0 : 1;
-  EXPECT_GT(hand, 256 * 256 / 8);
+  EXPECT_GT(hand, 256 * 256 / 12);
   EXPECT_LT(hand, 256 * 256 / 2);
 }
 
