@@ -76,10 +76,13 @@ void main() {
   float shininess = mix(22.0, 90.0, nail);
   float spec_strength = mix(0.10, 0.22, nail);
 
+  // Key : fill about 18 : 1, a weak ambient: the shading shows the hand's
+  // form (creases between curled fingers, the palm's hollow) rather than a
+  // flat, bright silhouette (docs/rendering.md, "Renderer").
   vec3 lights[3] = vec3[3](normalize(vec3(-0.55, 0.60, 0.60)), normalize(vec3(0.75, 0.05, 0.45)),
                            normalize(vec3(0.15, 0.55, -0.80)));
-  vec3 colors[3] = vec3[3](vec3(1.00, 0.95, 0.88) * 2.3, vec3(0.70, 0.80, 1.00) * 0.55,
-                           vec3(1.00, 0.98, 0.95) * 0.9);
+  vec3 colors[3] = vec3[3](vec3(1.00, 0.95, 0.88) * 2.53, vec3(0.70, 0.80, 1.00) * 0.1375,
+                           vec3(1.00, 0.98, 0.95) * 0.54);
   vec3 color = vec3(0.0);
   float fresnel = 0.028 + 0.972 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
   for (int i = 0; i < 3; ++i) {
@@ -90,7 +93,7 @@ void main() {
     color += colors[i] * s * spec_strength * (0.25 + 0.75 * fresnel);
   }
   vec3 sky = vec3(0.36, 0.38, 0.44), ground = vec3(0.20, 0.16, 0.13);
-  color += albedo * mix(ground, sky, 0.5 + 0.5 * n.y) * 0.9;
+  color += albedo * mix(ground, sky, 0.5 + 0.5 * n.y) * 0.405;
   o_color = vec4(pow(tonemap(color), vec3(1.0 / 2.2)), 1.0);
 }
 )";

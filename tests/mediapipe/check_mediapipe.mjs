@@ -52,7 +52,7 @@ const kGoalMedianError = 0.15;
 // Floors: just below what the full run reaches (docs/mediapipe-check.md), so
 // that a regression of the renders fails the test. MediaPipe's detections
 // near its threshold flip with small changes of the image, hence the margin.
-const kFloorDetectedShare = 0.85;
+const kFloorDetectedShare = 0.95;
 const kFloorMedianError = 0.10;
 // Open handshapes MediaPipe misses today (docs/mediapipe-check.md): none.
 // Any open miss not listed here fails the test.
