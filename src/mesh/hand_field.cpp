@@ -200,6 +200,7 @@ HandField::HandField(const HandModel& model, const HandPose& pose, double forear
       s.primitives.push_back(ellipsoid(static_cast<int>(index(Body::ThumbMetacarpal)),
                                        Vec3(0.06 * HB, 0.06 * HB, 0.38 * L),
                                        Vec3(0.16 * HB, 0.12 * HB, 0.50 * L)));
+      thenar_ = s.primitives.back();
     }
     s.primitives.push_back(ellipsoid(0, Vec3(0.07 * HB, -0.30 * HB, 0.20 * HL),
                                      Vec3(0.12 * HB, 0.12 * HB, 0.17 * HL)));
@@ -339,6 +340,8 @@ double HandField::value(const Vec3& p) const {
   }
   return v;
 }
+
+double HandField::thenarValue(const Vec3& p) const { return primitiveValue(thenar_, p); }
 
 std::array<double, kPartCount> HandField::partValues(const Vec3& p) const {
   std::array<double, kPartCount> out{};

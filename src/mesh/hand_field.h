@@ -48,6 +48,9 @@ class HandField {
     return joints_[static_cast<std::size_t>(digit - 1)];
   }
   const HandPose& pose() const { return pose_; }
+  /// The thenar eminence's own function (a primitive of the palm part, placed
+  /// in the thumb metacarpal's frame of the sculpt pose), mm.
+  double thenarValue(const Vec3& p) const;
 
   /// How fast the weight passes from the palm to a digit across the surface
   /// between them (mm of difference between their part values).
@@ -95,6 +98,7 @@ class HandField {
   std::array<Transform, kBodyCount> local_from_world_{};
   std::array<PartShape, kPartCount> parts_{};
   Slab slab_{};
+  Primitive thenar_{};
   double web_blend_finger_ = 6, web_blend_thumb_ = 12;
   std::array<std::array<JointBlend, 3>, 5> joints_{};
   std::vector<Primitive> nails_;

@@ -45,7 +45,10 @@ double smoothstep(double e0, double e1, double x) {
 //    the nearest digit softly (palmSoftness), which spreads the webs;
 // 2. along each digit, the weight passes from parent to child across each
 //    joint with a smoothstep over the joint's half-width, measured along the
-//    child's bone axis.
+//    child's bone axis;
+// 3. the thenar eminence, part of the palm, partly follows the thumb's
+//    metacarpal: kThenarFollow of the palm's weight where the skin is the
+//    thenar's, passing in over the metacarpal's proximal half.
 std::array<double, kBodyCount> surfaceWeights(const HandField& field, const Vec3& p) {
   const std::array<double, kPartCount> d = field.partValues(p);
   int nearest = 1;
@@ -68,7 +71,21 @@ std::array<double, kBodyCount> surfaceWeights(const HandField& field, const Vec3
   const double palm_share = up / (up + ud);
 
   std::array<double, kBodyCount> w{};
-  w[0] += palm_share;
+  // Without it a thumb brought across the palm (4, B) rose out of a thenar
+  // left behind in the sculpt pose; with it MediaPipe detects 70 of the
+  // library's 71 handshapes instead of 69 (docs/mediapipe-check.md).
+  constexpr double kThenarFollow = 0.6;
+  constexpr double kThenarSoftness = 4.0;  // mm
+  const HandPose& sculpt = field.pose();
+  const Transform& meta = sculpt.bodies[index(Body::ThumbMetacarpal)];
+  const double half_meta =
+      0.5 * (sculpt.bodies[index(Body::ThumbProximal)].translation - meta.translation).norm();
+  const double thenar = std::pow(
+      std::clamp(1.0 - (field.thenarValue(p) - d[kPalmPart]) / kThenarSoftness, 0.0, 1.0), 2);
+  const double follow = palm_share * kThenarFollow * thenar *
+                        smoothstep(0.0, half_meta, meta.rotation.col(2).dot(p - meta.translation));
+  w[0] += palm_share - follow;
+  w[index(Body::ThumbMetacarpal)] += follow;
   const HandPose& pose = field.pose();
   for (int k = 1; k < kPartCount; ++k) {
     const double s = (1.0 - palm_share) * share[static_cast<std::size_t>(k)] / share_sum;

@@ -20,7 +20,7 @@ Angles viewAngles(const ViewSettings& s) {
     // Someone you sign with sees the palm a little off its normal (hands are
     // rarely held square to the addressee) and from a little above (they look
     // slightly down at a hand held at chest height). 10 and 10 rather than
-    // 20 and 12: MediaPipe detects 43 of the library's 71 handshapes against
+    // 20 and 12: MediaPipe detected 43 of the library's 71 handshapes against
     // 39 (docs/mediapipe-check.md).
     case View::Signer:
       return {10, 10};
