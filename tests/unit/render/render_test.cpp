@@ -125,7 +125,7 @@ TEST(Camera, AimsAtTheHandFromTheNamedSide) {
   const Camera left_side = makeCamera(model, Side::Left, {.view = View::Side}, 100, 100);
   EXPECT_LT(left_side.eye.y(), -100.0);
   // A point on the line of sight through the target projects to the centre.
-  const Vec3 target(0, 0, 0.45 * model.handLength());
+  const Vec3 target(0, 0, ViewSettings{}.centre_per_hl * model.handLength());
   const Vec3 c = palm.project(target);
   EXPECT_NEAR(c.x(), 50.0, 1e-9);
   EXPECT_NEAR(c.y(), 50.0, 1e-9);
