@@ -20,7 +20,7 @@ Angles viewAngles(const ViewSettings& s) {
     // Someone you sign with sees the palm a little off its normal (hands are
     // rarely held square to the addressee) and from a little above (they look
     // slightly down at a hand held at chest height). 10 and 10 rather than
-    // 20 and 12: MediaPipe detects 43 of the library's 71 handshapes against
+    // 20 and 12: MediaPipe detected 43 of the library's 71 handshapes against
     // 39 (docs/mediapipe-check.md).
     case View::Signer:
       return {10, 10};
@@ -121,10 +121,9 @@ Camera cameraAt(const Vec3& target, double radius, Side side, const ViewSettings
 
 Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height) {
   const double HL = model.handLength();
-  // The hand's middle: on the middle finger's line across (a thumb held out
-  // reaches as far from it as the fingertips do), a little below the
-  // knuckle line along the fingers.
-  return cameraAt(Vec3(0, 0, 0.45 * HL), s.frame_per_hl * HL, side, s, width, height);
+  // On the middle finger's line across (a thumb held out reaches as far from
+  // it as the fingertips do), below the knuckle line along the fingers.
+  return cameraAt(Vec3(0, 0, s.centre_per_hl * HL), s.frame_per_hl * HL, side, s, width, height);
 }
 
 Camera makeCamera(const HandModel& model, Side side, const ViewSettings& s, int width, int height,
