@@ -46,7 +46,9 @@ struct ChartSettings {
   std::string dir;     ///< handshape files (*.json) to chart instead of the library
   std::string filter;  ///< keep shapes whose id or name contains this (case-insensitive)
   int columns = 0;     ///< 0: about square
-  ImageSettings image{.view = {}, .size = 224, .side = std::nullopt};
+  /// Cells use the close-up frame, so that a person scanning the chart sees
+  /// each hand large (`--view` changes the view, not the frame).
+  ImageSettings image{.view = kCloseUpView, .size = 224, .side = std::nullopt};
 };
 int runChart(const ChartSettings& settings);
 

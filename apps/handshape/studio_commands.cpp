@@ -85,10 +85,6 @@ class HandGlbCache {
 class ThumbnailCache {
  public:
   static constexpr int kSizePx = 96;
-  // Tighter than the default frame (which leaves room around the hand as a
-  // photograph does, for MediaPipe): at 96 px the hand should fill the
-  // picture, so the former frame, 0.72 HL around 0.45 HL.
-  static constexpr ViewSettings kThumbnailView{.frame_per_hl = 0.72, .centre_per_hl = 0.45};
 
   explicit ThumbnailCache(std::vector<LibraryShape> shapes)
       : shapes_(std::move(shapes)), worker_([this] { run(); }) {}
@@ -121,7 +117,7 @@ class ThumbnailCache {
       }
       const LibraryShape& e = shapes_[i];
       Result<HandshapeRenderer::Output> out =
-          renderer.value()->render(e.shape.controls, Side::Right, kThumbnailView, kSizePx, kSizePx);
+          renderer.value()->render(e.shape.controls, Side::Right, kCloseUpView, kSizePx, kSizePx);
       if (!out) continue;
       Result<std::string> png = encodePng(out.value().image);
       if (!png) continue;

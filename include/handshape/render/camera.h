@@ -61,6 +61,12 @@ struct ViewSettings {
   double fit_margin_per_hl = 0.10;
 };
 
+/// The tighter frame for small pictures a person scans (chart cells, the
+/// studio's thumbnails): 0.72 HL around 0.45 HL, the hand about 70% of the
+/// image height. The default frame leaves room around the hand, as a
+/// photograph does, for MediaPipe's palm detector.
+inline constexpr ViewSettings kCloseUpView{.frame_per_hl = 0.72, .centre_per_hl = 0.45};
+
 /// A pinhole camera: world (palm frame, mm) to image pixels.
 struct Camera {
   int width = 512;
