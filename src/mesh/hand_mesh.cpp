@@ -76,17 +76,16 @@ std::array<double, kBodyCount> surfaceWeights(const HandField& field, const Vec3
   // library's 71 handshapes instead of 69 (docs/mediapipe-check.md).
   constexpr double kThenarFollow = 0.6;
   constexpr double kThenarSoftness = 4.0;  // mm
-  const HandPose& sculpt = field.pose();
-  const Transform& meta = sculpt.bodies[index(Body::ThumbMetacarpal)];
+  const HandPose& pose = field.pose();     // the sculpt pose
+  const Transform& meta = pose.bodies[index(Body::ThumbMetacarpal)];
   const double half_meta =
-      0.5 * (sculpt.bodies[index(Body::ThumbProximal)].translation - meta.translation).norm();
+      0.5 * (pose.bodies[index(Body::ThumbProximal)].translation - meta.translation).norm();
   const double thenar = std::pow(
       std::clamp(1.0 - (field.thenarValue(p) - d[kPalmPart]) / kThenarSoftness, 0.0, 1.0), 2);
   const double follow = palm_share * kThenarFollow * thenar *
                         smoothstep(0.0, half_meta, meta.rotation.col(2).dot(p - meta.translation));
   w[0] += palm_share - follow;
   w[index(Body::ThumbMetacarpal)] += follow;
-  const HandPose& pose = field.pose();
   for (int k = 1; k < kPartCount; ++k) {
     const double s = (1.0 - palm_share) * share[static_cast<std::size_t>(k)] / share_sum;
     if (s <= 0) continue;
