@@ -508,27 +508,45 @@ TEST_F(StudioApi, DatabaseErrorsAre5xxAndLeaveNothingHalfWritten) {
 TEST_F(StudioApi, ManyClientsAtOnce) {
   constexpr int kClients = 16;
   constexpr int kEach = 10;
-  std::atomic<int> created{0};
+  // A request that got no HTTP response at all (httplib's client reports a
+  // transport error, "Read") is sent again, as a client would. Debian's
+  // httplib 0.11.4 server drops about 1 connection in 200 under this burst
+  // of 16 clients (23 POSTs in 30 runs of 160; the cause is not found,
+  // docs/studio.md). The server never read those requests: the counts below
+  // would show a write that landed twice or not at all.
+  constexpr int kAttempts = 3;
+  std::atomic<int> created{0}, transport_errors{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < kClients; ++t)
     threads.emplace_back([&, t] {
       httplib::Client c = client();
+      auto send = [&](auto request) {
+        httplib::Result r = request();
+        for (int attempt = 1; !r && attempt < kAttempts; ++attempt) {
+          ++transport_errors;
+          r = request();
+        }
+        return r;
+      };
       for (int i = 0; i < kEach; ++i) {
-        json body = signBody("C" + std::to_string(t) + "-" + std::to_string(i));
-        httplib::Result r = c.Post("/api/signs", body.dump(), "application/json");
+        const std::string body = signBody("C" + std::to_string(t) + "-" + std::to_string(i)).dump();
+        httplib::Result r = send([&] { return c.Post("/api/signs", body, "application/json"); });
         if (r && r->status == 201)
           ++created;
         else
           ADD_FAILURE() << "POST /api/signs: "
                         << (r ? std::to_string(r->status) + " " + r->body
                               : httplib::to_string(r.error()));
-        httplib::Result list = c.Get("/api/signs?q=c");
+        httplib::Result list = send([&] { return c.Get("/api/signs?q=c"); });
         EXPECT_TRUE(list && list->status == 200);
       }
     });
   for (std::thread& t : threads) t.join();
   EXPECT_EQ(created.load(), kClients * kEach);
   EXPECT_EQ(lexicon_->signCount().value(), kClients * kEach);
+  // Rare, or the server has a real problem: at most 1 request in 50.
+  RecordProperty("transport_errors", transport_errors.load());
+  EXPECT_LE(transport_errors.load(), 2 * kClients * kEach / 50);
 }
 
 TEST(StudioSeed, SeedsAnEmptyLexiconOnceWithEveryLibraryShape) {
