@@ -464,8 +464,11 @@ namespace {
 // Which controls of each chain are held at a bound.
 using HeldControls = std::array<std::array<bool, 4>, 5>;
 
-int controlIndex(int chain, int k) { return chain == 0 ? k : 4 + 3 * (chain - 1) + k; }
 int chainSize(int chain) { return chain == 0 ? 4 : 3; }
+// The range of a chain's k-th control (State's layout: thumb, then fingers).
+RangeDeg chainControlRange(const JointLimits& limits, int chain, int k) {
+  return controlRange(limits, static_cast<Control>(chain == 0 ? k : 4 + 3 * (chain - 1) + k));
+}
 
 // The cost's gradient with respect to one chain's controls, and the
 // diagonal of its Gauss-Newton Hessian: only that chain's residual block
@@ -508,7 +511,7 @@ HeldControls heldAt(const JointLimits& limits,
     std::optional<ChainSlope> slope;
     for (int k = 0; k < chainSize(chain); ++k) {
       const auto i = static_cast<std::size_t>(k);
-      const RangeDeg r = controlRange(limits, static_cast<Control>(controlIndex(chain, k)));
+      const RangeDeg r = chainControlRange(limits, chain, k);
       const bool at_min = x[k] <= r.min, at_max = x[k] >= r.max;
       if (!at_min && !at_max) continue;
       if (!slope) slope = chainSlope(*chain_costs[c], st, chain);
@@ -555,7 +558,7 @@ class StopAtNewBound : public ceres::IterationCallback {
       const double* x = st_.chain(chain);
       for (int k = 0; k < chainSize(chain); ++k) {
         if (held_[static_cast<std::size_t>(chain)][static_cast<std::size_t>(k)]) continue;
-        const RangeDeg r = controlRange(limits_, static_cast<Control>(controlIndex(chain, k)));
+        const RangeDeg r = chainControlRange(limits_, chain, k);
         if (x[k] <= r.min || x[k] >= r.max) {
           stopped_ = true;
           return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
@@ -642,12 +645,9 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   const double s_max = options.max_hand_length_mm / model.handLength();
   // Start inside the bounds (a warm start may come from other options).
   auto clampState = [&](State& x) {
-    for (int i = 0; i < kControlCount; ++i) {
-      const auto c = static_cast<Control>(i);
-      double* block = i < 4 ? x.thumb : x.fingers[(i - 4) / 3];
-      double& v = block[i < 4 ? i : (i - 4) % 3];
-      v = controlRange(limits, c).clamp(v);
-    }
+    for (int chain = 0; chain < 5; ++chain)
+      for (int k = 0; k < chainSize(chain); ++k)
+        x.chain(chain)[k] = chainControlRange(limits, chain, k).clamp(x.chain(chain)[k]);
     x.s[0] = std::clamp(x.s[0], s_min, s_max);
     const double norm =
         std::sqrt(x.q[0] * x.q[0] + x.q[1] * x.q[1] + x.q[2] * x.q[2] + x.q[3] * x.q[3]);
@@ -661,11 +661,10 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   problem.SetParameterLowerBound(st.s, 0, s_min);
   problem.SetParameterUpperBound(st.s, 0, s_max);
   for (int chain = 0; chain < 5; ++chain) {
-    const int n = chain == 0 ? 4 : 3;
+    const int n = chainSize(chain);
     problem.AddParameterBlock(st.chain(chain), n);
     for (int k = 0; k < n; ++k) {
-      const auto c = static_cast<Control>(chain == 0 ? k : 4 + 3 * (chain - 1) + k);
-      const RangeDeg r = controlRange(limits, c);
+      const RangeDeg r = chainControlRange(limits, chain, k);
       problem.SetParameterLowerBound(st.chain(chain), k, r.min);
       problem.SetParameterUpperBound(st.chain(chain), k, r.max);
     }
