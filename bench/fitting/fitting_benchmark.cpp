@@ -35,26 +35,8 @@ const Frames& frames(FitResidual residual) {
       for (const NamedHandshape& s : shapes)
         f.cold.push_back(
             testing::observe(testing::syntheticHand(model, s.controls, rng), 5.0, rng));
-    testing::SyntheticHand h = testing::syntheticHand(model, shapes[0].controls, rng);
-    const int per_shape = 8;
-    for (std::size_t s = 0; s + 1 < shapes.size() && f.sequence.size() < 120; ++s)
-      for (int i = 0; i < per_shape; ++i) {
-        const double u = i / static_cast<double>(per_shape);
-        HandFit pose;
-        for (int c = 0; c < kControlCount; ++c) {
-          const auto id = static_cast<Control>(c);
-          set(pose.controls, id,
-              (1 - u) * get(shapes[s].controls, id) + u * get(shapes[s + 1].controls, id));
-        }
-        h.root.rotation =
-            h.root.rotation *
-            Eigen::AngleAxisd(0.02, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
-        h.root.translation += Vec3(1.5, -1.0, 0.5);
-        pose.root = h.root;
-        pose.scale = h.scale;
-        h.landmarks = pose.landmarks(model, Side::Right);
-        f.sequence.push_back(testing::observe(h, 5.0, rng));
-      }
+    for (const testing::SyntheticHand& h : testing::morphingHands(model, shapes, 120, rng))
+      f.sequence.push_back(testing::observe(h, 5.0, rng));
     FitOptions options;
     options.residual = r;
     const std::vector<HandFit> fits = fitSequence(Fitter(model, options), f.sequence);

@@ -545,35 +545,56 @@ double costAt(const ceres::CostFunction* palm_cost,
   return cost;
 }
 
-// Stops a solve when a control that is not held reaches a bound: from there
-// Ceres would crawl (see above) until the held set is updated.
-class StopAtNewBound : public ceres::IterationCallback {
+// Ends a solve early, for either of two reasons.
+// - A control that is not held reaches a bound: from there Ceres would crawl
+//   (see above) until the held set is updated.
+// - kMaxRejectedInARow steps in a row were rejected. The quadratic model is
+//   then wrong at the current point, nearly always because a finger sits on
+//   a kink of its correlations (MCP = min(bend, 90), PIP = max(bend - 90,
+//   hook), §4), where the Jacobian is one-sided. Ceres would go on halving
+//   the radius until a step is short enough not to cross the kink, and then
+//   stop on the function tolerance: 6-10 rejected steps for a gain below
+//   1% of the cost (docs/fitting.md, "Solver").
+class EndSolveEarly : public ceres::IterationCallback {
  public:
-  StopAtNewBound(const JointLimits& limits, const HeldControls& held, const State& st)
-      : limits_(limits), held_(held), st_(st) {}
+  // Three in a row also ended the slow valley of frame 85 of the real
+  // recording at a cost of 430 where going on reaches 297; four do not.
+  static constexpr int kMaxRejectedInARow = 4;
+
+  EndSolveEarly(const JointLimits& limits, const HeldControls& held, const State& st,
+                bool stop_at_new_bound)
+      : limits_(limits), held_(held), st_(st), stop_at_new_bound_(stop_at_new_bound) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
-    if (it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    if (it.iteration == 0) return ceres::SOLVER_CONTINUE;
+    if (!it.step_is_successful) {
+      if (++rejected_in_a_row_ < kMaxRejectedInARow) return ceres::SOLVER_CONTINUE;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    rejected_in_a_row_ = 0;
+    if (!stop_at_new_bound_) return ceres::SOLVER_CONTINUE;
     for (int chain = 0; chain < 5; ++chain) {
       const double* x = st_.chain(chain);
       for (int k = 0; k < chainSize(chain); ++k) {
         if (held_[static_cast<std::size_t>(chain)][static_cast<std::size_t>(k)]) continue;
         const RangeDeg r = chainControlRange(limits_, chain, k);
         if (x[k] <= r.min || x[k] >= r.max) {
-          stopped_ = true;
+          reached_bound_ = true;
           return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
         }
       }
     }
     return ceres::SOLVER_CONTINUE;
   }
-  bool stopped() const { return stopped_; }
+  bool reachedBound() const { return reached_bound_; }
 
  private:
   const JointLimits& limits_;
   const HeldControls& held_;
   const State& st_;  // Ceres updates it every iteration (update_state_every_iteration)
-  bool stopped_ = false;
+  bool stop_at_new_bound_;
+  int rejected_in_a_row_ = 0;
+  bool reached_bound_ = false;
 };
 
 void applyHeld(ceres::Problem& problem, State& st, const HeldControls& held) {
@@ -603,17 +624,21 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
   // At most this many updates of the held set; the last solve runs to
   // convergence whatever it touches (Ceres' clamping still keeps it in range).
   constexpr int kMaxRounds = 6;
+  constexpr double kLaterRoundsTrustRegionRadius = 100.0;
   HeldControls held = heldAt(limits, chain_costs, st);
   double initial_cost = 0;
   int successful = 0, unsuccessful = 0;
   for (int round = 0; round < kMaxRounds; ++round) {
     applyHeld(problem, st, held);
     const bool last = round + 1 == kMaxRounds;
-    StopAtNewBound stop(limits, held, st);
-    so.callbacks.clear();
-    so.update_state_every_iteration = !last;
-    if (!last) so.callbacks.push_back(&stop);
+    EndSolveEarly stop(limits, held, st, !last);
+    so.callbacks.assign(1, &stop);
+    so.update_state_every_iteration = true;
     so.max_num_iterations = std::max(1, so.max_num_iterations - successful - unsuccessful);
+    // A later round starts at the previous round's solution, where the
+    // model was good up to its last steps: a first radius of 100 (10x the
+    // first round's) saves the 2-3 steps of growing the region again.
+    if (round == 1) so.initial_trust_region_radius = kLaterRoundsTrustRegionRadius;
     ceres::Solve(so, &problem, &summary);
     if (round == 0) initial_cost = summary.initial_cost;
     successful += summary.num_successful_steps;
@@ -623,7 +648,7 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
     const HeldControls next = heldAt(limits, chain_costs, st, held, &release_gain);
     // A solve that converged with this held set is done unless releasing a
     // control would lower the cost by more than the solver's own tolerance.
-    if (!stop.stopped() && release_gain <= so.function_tolerance * summary.final_cost) break;
+    if (!stop.reachedBound() && release_gain <= so.function_tolerance * summary.final_cost) break;
     held = next;
   }
   summary.initial_cost = initial_cost;

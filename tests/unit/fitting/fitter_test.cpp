@@ -25,8 +25,13 @@ constexpr double kNoiseSigmaMm = 5.0;
 // Mean solver iterations per noisy cold fit. Library shapes put many controls
 // on a limit (hooks at 0, a thumb MCP at 55). With Ceres' bounds alone (and
 // Levenberg-Marquardt) this set took 17.8; with the bounds as an active set
-// and dogleg it takes 12.0 (docs/fitting.md, "Solver").
-constexpr double kNoisyMeanIterations = 14.0;
+// and dogleg 12.0; ending a solve after four rejected steps in a row, 9.5
+// (docs/fitting.md, "Solver").
+constexpr double kNoisyMeanIterations = 10.5;
+// Mean solver iterations per warm frame of a fingerspelling-like sequence
+// (σ = 5 mm, WarmFramesDoNotCrawlAtTheCorrelationsKinks): 11.8 before a
+// solve ended after four rejected steps in a row, 9.8 since.
+constexpr double kWarmMeanIterations = 11.0;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -223,6 +228,35 @@ TEST(Fitter, ControlsOnTheirLimitsDoNotSlowTheFit) {
   RecordProperty("controls_at_a_limit", std::to_string(at_limit));
   EXPECT_GT(at_limit, fits) << "the set should exercise the bounds";
   EXPECT_LE(mean, kNoisyMeanIterations);
+}
+
+TEST(Fitter, WarmFramesDoNotCrawlAtTheCorrelationsKinks) {
+  // Library shapes morphing into each other put fingers on the kinks of
+  // MCP = min(bend, 90) and PIP = max(bend - 90, hook), where the solver's
+  // quadratic model is one-sided and step after step is rejected; the fit
+  // ends such a solve instead of halving the trust region until the steps no
+  // longer cross the kink (fitter.cpp, EndSolveEarly). Accuracy must not
+  // suffer for it.
+  std::mt19937 rng(37);
+  const std::vector<SyntheticHand> truths =
+      testing::morphingHands(model(), testing::libraryHandshapes(), 120, rng);
+  std::vector<ObservedLandmarks> frames;
+  for (const SyntheticHand& h : truths) frames.push_back(testing::observe(h, kNoiseSigmaMm, rng));
+  const std::vector<HandFit> fits = fitSequence(Fitter(model()), frames);
+  double iterations = 0;
+  std::vector<double> joints;
+  for (std::size_t i = 1; i < fits.size(); ++i) {
+    ASSERT_TRUE(fits[i].report.usable()) << "frame " << i << ": " << fits[i].report.message;
+    iterations += fits[i].report.iterations;
+    const std::vector<double> e = landmarkErrors(fits[i], truths[i]);
+    for (std::size_t l = 0; l < e.size(); ++l)
+      if (l != 4 && l != 8 && l != 12 && l != 16 && l != 20) joints.push_back(e[l]);
+  }
+  const double mean = iterations / static_cast<double>(fits.size() - 1);
+  RecordProperty("mean_iterations", std::to_string(mean));
+  RecordProperty("median_joint_centre_error_mm", std::to_string(median(joints)));
+  EXPECT_LE(mean, kWarmMeanIterations);
+  EXPECT_LE(median(joints), kNoisyMedianErrorMm);
 }
 
 TEST(Fitter, MissingLandmarksAreIgnoredAndReportedAsMissing) {

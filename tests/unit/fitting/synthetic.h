@@ -9,6 +9,8 @@
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/library/handshape_library.h"
 
+#include <Eigen/Geometry>
+
 #include <array>
 #include <random>
 #include <string>
@@ -67,6 +69,37 @@ inline ObservedLandmarks observe(const SyntheticHand& h, double sigma_mm, std::m
   if (sigma_mm > 0)
     for (Vec3& p : o.positions_mm) p += sigma_mm * Vec3(n(rng), n(rng), n(rng));
   return o;
+}
+
+/// A fingerspelling-like sequence of true hands: each of `shapes` morphs
+/// into the next over `frames_per_shape` frames (controls blended linearly;
+/// 8 frames is a letter every 0.32 s at 25 fps) while the hand turns 0.02 rad
+/// and moves 1.9 mm per frame. At most `count` frames.
+inline std::vector<SyntheticHand> morphingHands(const HandModel& model,
+                                                const std::vector<NamedHandshape>& shapes,
+                                                std::size_t count, std::mt19937& rng,
+                                                int frames_per_shape = 8) {
+  std::vector<SyntheticHand> hands;
+  SyntheticHand h = syntheticHand(model, shapes.front().controls, rng);
+  for (std::size_t s = 0; s + 1 < shapes.size() && hands.size() < count; ++s)
+    for (int i = 0; i < frames_per_shape && hands.size() < count; ++i) {
+      const double u = i / static_cast<double>(frames_per_shape);
+      for (int c = 0; c < kControlCount; ++c) {
+        const auto id = static_cast<Control>(c);
+        set(h.controls, id,
+            (1 - u) * get(shapes[s].controls, id) + u * get(shapes[s + 1].controls, id));
+      }
+      h.root.rotation = h.root.rotation *
+                        Eigen::AngleAxisd(0.02, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
+      h.root.translation += Vec3(1.5, -1.0, 0.5);
+      HandFit pose;
+      pose.controls = h.controls;
+      pose.root = h.root;
+      pose.scale = h.scale;
+      h.landmarks = pose.landmarks(model, h.side);
+      hands.push_back(h);
+    }
+  return hands;
 }
 
 /// Every distinct handshape of the built-in library (data/handshapes), named
