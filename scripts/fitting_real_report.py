@@ -21,7 +21,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOC = os.path.join(ROOT, "docs", "fitting-real.md")
 DATA = os.path.join(ROOT, "..", "shared", "external", "tfjs-asl-hand", "asl_hand_3d.full.json")
 # Frame ranges that show a letter, from the recording's README ("by eye").
-LETTERS = [("H", 15, 50), ("I", 55, 80), ("D", 130, 165)]
+# (the README's letter, the letter the video shows, first frame, last frame):
+# frames 15-50 show K, not H (docs/fitting-real.md, with the frame and
+# MediaPipe's own image landmarks).
+LETTERS = [("H", "K", 15, 50), ("I", "I", 55, 80), ("D", "D", 130, 165)]
 
 
 def fit(cli, residual):
@@ -72,10 +75,10 @@ def summary(bones, positions):
 
 
 def letters(bones, positions):
-    lines = ["| letter | frames | bone directions: nearest (frames) | positions: nearest (frames) |",
-             "|---|---|---|---|"]
-    for letter, a, b in LETTERS:
-        lines.append(f"| {letter} | {a}-{b} | {counts(bones['frames'], a, b)} | "
+    lines = ["| README | video | frames | bone directions: nearest (frames) | positions: nearest (frames) |",
+             "|---|---|---|---|---|"]
+    for readme, video, a, b in LETTERS:
+        lines.append(f"| {readme} | {video} | {a}-{b} | {counts(bones['frames'], a, b)} | "
                      f"{counts(positions['frames'], a, b)} |")
     return "\n".join(lines)
 

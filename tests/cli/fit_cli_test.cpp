@@ -84,7 +84,7 @@ TEST_F(FitCli, RefusesMissingFilesImageCoordinatesAndBadShapes) {
   EXPECT_EQ(shapes.exit_code, 1);
 }
 
-TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLetterI) {
+TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersIAndK) {
   ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
   const auto fit = runCommand(kCli + " fit " + shellQuote(kRealData) + " --compact -o " +
                               shellQuote(path("real.json")));
@@ -94,14 +94,23 @@ TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLetterI) {
   EXPECT_EQ(out["hand"], "right");  // inferred: a left hand's fit costs several times more
   EXPECT_EQ(out["summary"]["frames"], 325);
   EXPECT_EQ(out["summary"]["fitted"], 325);
-  // README: roughly frames 55-80 show I. Against the built-in library (the
-  // default candidates), H (15-50) and D (130-165) do not come out as H and D
-  // (docs/fitting-real.md says why), so only I is asserted.
-  int i_frames = 0;
-  for (int f = 55; f <= 80; ++f)
-    if (out["frames"][static_cast<std::size_t>(f)]["nearest"][0]["name"] == "I") ++i_frames;
+  auto countNearest = [&](int first, int last, const std::string& name) {
+    int n = 0;
+    for (int f = first; f <= last; ++f)
+      if (out["frames"][static_cast<std::size_t>(f)]["nearest"][0]["name"] == name) ++n;
+    return n;
+  };
+  // README: roughly frames 55-80 show I.
+  const int i_frames = countNearest(55, 80, "I");
   EXPECT_GE(i_frames, 23) << "of 26 frames";
   RecordProperty("i_frames_of_26", i_frames);
+  // The README says frames 15-50 show H; the video shows K there (index up,
+  // middle forward, thumb between them: docs/fitting-real.md has the frame
+  // with MediaPipe's own landmarks). D (130-165) comes out as O, which
+  // docs/fitting-real.md explains, so it is not asserted.
+  const int k_frames = countNearest(15, 50, "K");
+  EXPECT_GE(k_frames, 30) << "of 36 frames";
+  RecordProperty("k_frames_of_36", k_frames);
 }
 
 }  // namespace
