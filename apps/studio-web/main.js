@@ -13,6 +13,8 @@ const DIGITS = [
   { key: 'ring', label: 'Ring', controls: [['spread', 'Spread'], ['bend', 'Bend'], ['hook', 'Hook']] },
   { key: 'pinky', label: 'Pinky', controls: [['spread', 'Spread'], ['bend', 'Bend'], ['hook', 'Hook']] },
 ];
+// The library handshape the page starts on and Reset returns to.
+const START_SHAPE = 'open_b';
 // "Spread all": the fingers fanned out from the middle finger, degrees
 // (+ toward the pinky side, model-spec §5), within every range.
 const FAN = { index: -20, middle: 0, ring: 15, pinky: 25 };
@@ -32,6 +34,10 @@ class Studio {
     this.controls = model.info.controls;  // [{name, min, max, neutral}]
     this.index = Object.fromEntries(this.controls.map((c, i) => [c.name, i]));
     this.values = this.controls.map(c => c.neutral);
+    // Where the page starts and Reset goes: open B once the library is in
+    // (START_SHAPE), the neutral controls until then or without a library.
+    this.startValues = this.values.slice();
+    this.startName = 'the neutral hand';
     this.left = false;
     this.undoStack = [];
     this.redoStack = [];
@@ -83,7 +89,7 @@ class Studio {
   bind() {
     $('undo').onclick = () => this.undo();
     $('redo').onclick = () => this.redo();
-    $('reset').onclick = () => this.apply(this.controls.map(c => c.neutral), 'Reset to the neutral hand');
+    $('reset').onclick = () => this.apply(this.startValues, `Reset to ${this.startName}`);
     $('spread-all').onclick = () => {
       const fanned = Object.entries(FAN).every(([f, v]) => this.values[this.index[`${f}.spread`]] === v);
       const next = this.values.slice();
@@ -191,11 +197,14 @@ class Studio {
     });
     return h;
   }
-  loadHandshape(h) {
-    const values = this.controls.map(c => {
+  valuesOf(h) {
+    return this.controls.map(c => {
       const [d, k] = c.name.split('.');
       return h[d] && typeof h[d][k] === 'number' ? h[d][k] : c.neutral;
     });
+  }
+  loadHandshape(h) {
+    const values = this.valuesOf(h);
     this.snapshot();
     this.values = values;
     this.left = h.hand === 'left';
@@ -228,7 +237,8 @@ class Studio {
 
   // ---- library ----
   async loadLibrary() {
-    const neutral = { id: 'neutral', name: 'Neutral', description: 'fingers straight and together',
+    const neutral = { id: 'neutral', name: 'Neutral',
+                      description: 'every control at its neutral value: fingers straight, the thumb against the index (it sinks into it)',
                       handshape: { format: 'handshape/1' }, thumbnail: null };
     try {
       const r = await api.library();
@@ -238,6 +248,20 @@ class Studio {
       setStatus(`Library unavailable: ${e.message}`, true);
     }
     this.renderLibrary();
+    // The first hand a signer sees is a valid one. The neutral controls put
+    // the thumb at the bottom of its spread range, 10.7 mm inside the index
+    // metacarpal, and the feedback would open on "Colliding"; open B (flat
+    // hand, thumb alongside) is the flat hand the neutral stands for.
+    const start = this.library.find(e => e.id === START_SHAPE);
+    if (start) {
+      this.startValues = this.valuesOf(start.handshape);
+      this.startName = start.name;
+      // Only if nothing was done while the library loaded.
+      if (!this.undoStack.length && !this.openSign) {
+        this.values = this.startValues.slice();
+        this.update();
+      }
+    }
   }
   renderLibrary() {
     const q = $('library-search').value.trim().toLowerCase();

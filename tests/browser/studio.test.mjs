@@ -101,7 +101,13 @@ describe('handshape studio in the browser', () => {
     assert.equal(await page.locator('#controls input[type=range]').count(), 16);
     for (const label of ['Spread', 'Bend', 'Hook', 'MCP', 'IP'])
       assert.ok(await page.locator(`#controls label:text-is("${label}")`).count() > 0, label);
-    assert.equal(await controlValue(page, 'thumb.spread'), 10, 'neutral thumb spread');
+    // The page starts on open B, a valid flat hand: the neutral controls put
+    // the thumb inside the index metacarpal, and the feedback would open on
+    // "Colliding".
+    assert.equal(await controlValue(page, 'thumb.spread'), 23.9, 'open B thumb spread');
+    assert.equal(await controlValue(page, 'pinky.spread'), -10, 'open B pinky spread');
+    await page.waitForFunction(() => document.getElementById('collisions').textContent.length > 0);
+    assert.match(await page.textContent('#collisions'), /No fingers collide/);
     const frames = await page.evaluate(async () => (await window.studio).view.frames);
     assert.ok(frames >= 1);
     // The skinned hand (GLB from /api/hand.glb), not the capsule stand-in.
@@ -158,15 +164,19 @@ describe('handshape studio in the browser', () => {
 
   test('picking a library handshape sets every control', async () => {
     const page = await openStudio(browser.context, studio.url);
-    const neutral = await shot(page);
+    const start = await shot(page);
     await typeControl(page, 'middle.hook', 90);
     await page.click('#spread-all');
     assert.equal(await controlValue(page, 'pinky.spread'), 25);
+    // Reset returns to the starting hand, open B.
+    await page.click('#reset');
+    assert.equal(await controlValue(page, 'middle.hook'), 0);
+    assert.equal(await controlValue(page, 'pinky.spread'), -10);
+    assert.ok(await differingFraction(page, start, await shot(page)) < 0.0005);
     await page.fill('#library-search', 'neut');
     await page.click('[data-library=neutral]');
-    assert.equal(await controlValue(page, 'middle.hook'), 0);
+    assert.equal(await controlValue(page, 'thumb.spread'), 10);
     assert.equal(await controlValue(page, 'pinky.spread'), 0);
-    assert.ok(await differingFraction(page, neutral, await shot(page)) < 0.0005);
     // Every library entry the build has is in the picker; picking one sets
     // the controls to its handshape.
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
@@ -194,7 +204,7 @@ describe('handshape studio in the browser', () => {
     assert.match(await page.textContent('#status'), /Saved M-TEST, revision 1/);
     const signId = (await page.textContent('#editing')).match(/#(\d+)/)[1];
 
-    // Reload: the page starts neutral; find the sign by gloss and open it.
+    // Reload: the page starts on open B; find the sign by gloss and open it.
     await page.reload();
     page = await openStudio(browser.context, studio.url);
     assert.equal(await controlValue(page, 'index.bend'), 0);
