@@ -106,8 +106,10 @@ describe('handshape studio in the browser', () => {
     // "Colliding".
     assert.equal(await controlValue(page, 'thumb.spread'), 23.9, 'open B thumb spread');
     assert.equal(await controlValue(page, 'pinky.spread'), -10, 'open B pinky spread');
-    await page.waitForFunction(() => document.getElementById('collisions').textContent.length > 0);
-    assert.match(await page.textContent('#collisions'), /No fingers collide/);
+    // (The feedback comes 120 ms after the last change, and the neutral hand's
+    // may show first.)
+    await page.waitForFunction(() => /No fingers collide/.test(document.getElementById('collisions').textContent),
+                               null, { timeout: 10000 });
     const frames = await page.evaluate(async () => (await window.studio).view.frames);
     assert.ok(frames >= 1);
     // The skinned hand (GLB from /api/hand.glb), not the capsule stand-in.
