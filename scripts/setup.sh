@@ -12,10 +12,9 @@ debian_packages=(
   libsqlite3-dev                    # the lexicon (studio)
   libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev  # the studio's HTTP server
   emscripten node-acorn             # the studio's WebAssembly model
-  libceres-dev                      # bounded least squares for the handshape contact solver
+  libceres-dev                      # bounded least squares: the contact solver and the landmark fitter
   libtinygltf-dev libstb-dev        # glTF export (tinygltf, Debian build with the implementation)
   libgtest-dev libgmock-dev libbenchmark-dev
-  libceres-dev                      # the landmark fitter's solver (src/fitting)
   liborocos-kdl-dev libmujoco-dev   # independent FK implementations for the cross-check
   libgl-dev                         # find_package(mujoco) requires OpenGL (FindOpenGL)
   # Hand mesh, offscreen rendering and charts (docs/rendering.md)
@@ -25,16 +24,7 @@ debian_packages=(
   libfreetype-dev fonts-dejavu-core             # chart labels
 )
 
-missing=()
-for p in "${debian_packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing ${missing[*]}"
-  sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+scripts/apt_install.sh setup "${debian_packages[@]}"
 
 # The studio page's JavaScript (three.js, built into the binary) and the
 # checks' Node packages, pinned by package-lock.json.

@@ -12,16 +12,6 @@ cd "$(dirname "$0")/.."
 debian_packages=(python3-numpy blender chromium)
 [ "${HANDSHAPE_SKIP_BLENDER:-0}" = 1 ] && debian_packages=("${debian_packages[@]/blender/}")
 
-missing=()
-for p in "${debian_packages[@]}"; do
-  [ -n "$p" ] || continue
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup_clients: installing ${missing[*]}"
-  sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+scripts/apt_install.sh setup_clients "${debian_packages[@]}"
 
 scripts/npm_ci.sh
