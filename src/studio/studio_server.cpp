@@ -283,6 +283,18 @@ struct StudioServer::Impl {
     return true;
   }
   std::vector<Route> routes;
+  socket_t listen_socket = INVALID_SOCKET;
+
+  // Debian's httplib (0.11.4) is a compiled library that listens with a
+  // backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG, fixed when it was built). A
+  // burst of connections beyond it overflows the kernel's accept queue: the
+  // handshake's last packet is dropped, the client waits a second for a
+  // retransmission, and now and then gets no answer at all (16 clients at
+  // once: 15 overflows per run of StudioApi.ManyClientsAtOnce). Calling
+  // listen() again on the bound socket sets the backlog anew (Linux).
+  void raiseListenBacklog() const {
+    if (listen_socket != INVALID_SOCKET) ::listen(listen_socket, SOMAXCONN);
+  }
 
   Impl(Lexicon& l, StudioSettings s, StudioHooks h)
       : lexicon(l), settings(std::move(s)), hooks(std::move(h)) {
@@ -297,9 +309,10 @@ struct StudioServer::Impl {
     // httplib's default also sets SO_REUSEPORT, which would let a second
     // studio bind the same port and silently share it; keep SO_REUSEADDR only
     // (restarting right after a stop still works).
-    server.set_socket_options([](socket_t sock) {
+    server.set_socket_options([this](socket_t sock) {
       int yes = 1;
       setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+      listen_socket = sock;  // the last one httplib creates is the one it binds
     });
     // httplib answers some errors itself (413 on a too-large body, 400 on a
     // malformed request line); give those a JSON body like ours.
@@ -634,6 +647,7 @@ Status StudioServer::start() {
       return Error{"cannot listen on " + where + " (in use, or not an address of this machine)"};
     impl_->port = impl_->settings.port;
   }
+  impl_->raiseListenBacklog();
   {
     std::lock_guard lock(impl_->mutex);
     impl_->stopped = false;

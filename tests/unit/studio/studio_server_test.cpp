@@ -15,10 +15,16 @@
 #include "support/tolerances.h"
 #include <arpa/inet.h>
 #include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 #include <fstream>
 #include <httplib.h>
 #include <netinet/in.h>
+#include <optional>
+#include <poll.h>
 #include <sqlite3.h>
+#include <sstream>
 #include <string>
 #include <sys/socket.h>
 #include <thread>
@@ -506,47 +512,85 @@ TEST_F(StudioApi, DatabaseErrorsAre5xxAndLeaveNothingHalfWritten) {
 }
 
 TEST_F(StudioApi, ManyClientsAtOnce) {
+  // Every request gets its answer, and no write lands twice or not at all.
+  // (Before the server raised httplib's listen backlog of 5, about 1 request
+  // in 200 here got no answer at all: ABurstOfConnectionsFitsTheAcceptQueue.)
   constexpr int kClients = 16;
   constexpr int kEach = 10;
-  // A request that got no HTTP response at all (httplib's client reports a
-  // transport error, "Read") is sent again, as a client would. Debian's
-  // httplib 0.11.4 server drops about 1 connection in 200 under this burst
-  // of 16 clients (23 POSTs in 30 runs of 160; the cause is not found,
-  // docs/studio.md). The server never read those requests: the counts below
-  // would show a write that landed twice or not at all.
-  constexpr int kAttempts = 3;
-  std::atomic<int> created{0}, transport_errors{0};
+  std::atomic<int> created{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < kClients; ++t)
     threads.emplace_back([&, t] {
       httplib::Client c = client();
-      auto send = [&](auto request) {
-        httplib::Result r = request();
-        for (int attempt = 1; !r && attempt < kAttempts; ++attempt) {
-          ++transport_errors;
-          r = request();
-        }
-        return r;
-      };
       for (int i = 0; i < kEach; ++i) {
         const std::string body = signBody("C" + std::to_string(t) + "-" + std::to_string(i)).dump();
-        httplib::Result r = send([&] { return c.Post("/api/signs", body, "application/json"); });
+        httplib::Result r = c.Post("/api/signs", body, "application/json");
         if (r && r->status == 201)
           ++created;
         else
           ADD_FAILURE() << "POST /api/signs: "
                         << (r ? std::to_string(r->status) + " " + r->body
                               : httplib::to_string(r.error()));
-        httplib::Result list = send([&] { return c.Get("/api/signs?q=c"); });
-        EXPECT_TRUE(list && list->status == 200);
+        httplib::Result list = c.Get("/api/signs?q=c");
+        EXPECT_TRUE(list && list->status == 200)
+            << "GET /api/signs: "
+            << (list ? std::to_string(list->status) : httplib::to_string(list.error()));
       }
     });
   for (std::thread& t : threads) t.join();
   EXPECT_EQ(created.load(), kClients * kEach);
   EXPECT_EQ(lexicon_->signCount().value(), kClients * kEach);
-  // Rare, or the server has a real problem: at most 1 request in 50.
-  RecordProperty("transport_errors", transport_errors.load());
-  EXPECT_LE(transport_errors.load(), 2 * kClients * kEach / 50);
+}
+
+// The kernel's count of connections dropped because a listening socket's
+// accept queue was full (TcpExt ListenOverflows in /proc/net/netstat; the
+// whole machine's), or nullopt where there is no such file.
+std::optional<long> listenOverflows() {
+  std::ifstream in("/proc/net/netstat");
+  std::string names, values;
+  while (std::getline(in, names) && std::getline(in, values)) {
+    if (names.rfind("TcpExt:", 0) != 0) continue;
+    std::istringstream n(names), v(values);
+    std::string name, value;
+    while (n >> name && v >> value)
+      if (name == "ListenOverflows") return std::stol(value);
+  }
+  return std::nullopt;
+}
+
+TEST_F(StudioApi, ABurstOfConnectionsFitsTheAcceptQueue) {
+  // 64 connections opened at the same moment. Debian's httplib listens with
+  // a backlog of 5; the server raises it (studio_server.cpp). Without that
+  // the kernel dropped the handshakes that did not fit: the client waits a
+  // second for a retransmission, or gets no answer.
+  const std::optional<long> before = listenOverflows();
+  if (!before) GTEST_SKIP() << "no /proc/net/netstat on this machine";
+  constexpr int kConnections = 64;
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(server_->port()));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::vector<int> sockets;
+  for (int i = 0; i < kConnections; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
+    ASSERT_GE(fd, 0);
+    sockets.push_back(fd);
+    const int r = ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
+    ASSERT_TRUE(r == 0 || errno == EINPROGRESS) << std::strerror(errno);
+  }
+  // Every handshake completes (a dropped one would still be waiting).
+  std::vector<pollfd> waiting;
+  for (int fd : sockets) waiting.push_back({fd, POLLOUT, 0});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::size_t connected = 0;
+  while (connected < waiting.size() && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_GE(::poll(waiting.data(), waiting.size(), 100), 0);
+    connected = 0;
+    for (const pollfd& p : waiting) connected += (p.revents & POLLOUT) != 0 ? 1 : 0;
+  }
+  EXPECT_EQ(connected, sockets.size());
+  for (int fd : sockets) ::close(fd);
+  EXPECT_EQ(listenOverflows().value() - *before, 0) << "connections dropped by a full accept queue";
 }
 
 TEST(StudioSeed, SeedsAnEmptyLexiconOnceWithEveryLibraryShape) {
