@@ -549,7 +549,7 @@ double costAt(const ceres::CostFunction* palm_cost,
 // - A control that is not held reaches a bound: from there Ceres would crawl
 //   (see above) until the held set is updated.
 // - kMaxRejectedInARow steps in a row were rejected. The quadratic model is
-//   then wrong at the current point, nearly always because a finger sits on
+//   then wrong at the current point, mostly because a finger sits on
 //   a kink of its correlations (MCP = min(bend, 90), PIP = max(bend - 90,
 //   hook), §4), where the Jacobian is one-sided. Ceres would go on halving
 //   the radius until a step is short enough not to cross the kink, and then
@@ -569,6 +569,7 @@ class EndSolveEarly : public ceres::IterationCallback {
     if (it.iteration == 0) return ceres::SOLVER_CONTINUE;
     if (!it.step_is_successful) {
       if (++rejected_in_a_row_ < kMaxRejectedInARow) return ceres::SOLVER_CONTINUE;
+      ended_on_rejections_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     rejected_in_a_row_ = 0;
@@ -587,6 +588,7 @@ class EndSolveEarly : public ceres::IterationCallback {
     return ceres::SOLVER_CONTINUE;
   }
   bool reachedBound() const { return reached_bound_; }
+  bool endedOnRejections() const { return ended_on_rejections_; }
 
  private:
   const JointLimits& limits_;
@@ -595,6 +597,7 @@ class EndSolveEarly : public ceres::IterationCallback {
   bool stop_at_new_bound_;
   int rejected_in_a_row_ = 0;
   bool reached_bound_ = false;
+  bool ended_on_rejections_ = false;
 };
 
 void applyHeld(ceres::Problem& problem, State& st, const HeldControls& held) {
@@ -640,6 +643,11 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
     // first round's) saves the 2-3 steps of growing the region again.
     if (round == 1) so.initial_trust_region_radius = kLaterRoundsTrustRegionRadius;
     ceres::Solve(so, &problem, &summary);
+    // Ceres would report "User callback returned SOLVER_TERMINATE_SUCCESSFULLY".
+    if (stop.endedOnRejections())
+      summary.message = std::to_string(EndSolveEarly::kMaxRejectedInARow) +
+                        " steps in a row rejected: the cost is not smooth here (a kink of the "
+                        "correlations); the last accepted point is kept";
     if (round == 0) initial_cost = summary.initial_cost;
     successful += summary.num_successful_steps;
     unsuccessful += summary.num_unsuccessful_steps;

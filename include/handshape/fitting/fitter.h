@@ -162,7 +162,9 @@ std::string_view name(FitStart s);
 /// What happened during one fit.
 struct FitReport {
   FitTermination termination = FitTermination::Failure;
-  std::string message;              ///< the solver's own words, or why no fit was tried
+  /// The solver's own words (or that four rejected steps in a row ended it),
+  /// or why no fit was tried.
+  std::string message;
   int iterations = 0;               ///< solver iterations (successful and not)
   FitStart start = FitStart::Cold;  ///< where the solver started
   /// Cost = ½ Σ weight × huber(residual²), mm², before and after. With the

@@ -247,6 +247,10 @@ TEST(Fitter, WarmFramesDoNotCrawlAtTheCorrelationsKinks) {
   std::vector<double> joints;
   for (std::size_t i = 1; i < fits.size(); ++i) {
     ASSERT_TRUE(fits[i].report.usable()) << "frame " << i << ": " << fits[i].report.message;
+    // The report says why the fit stopped in its own terms, not in the
+    // callback's.
+    EXPECT_EQ(fits[i].report.message.find("callback"), std::string::npos)
+        << "frame " << i << ": " << fits[i].report.message;
     iterations += fits[i].report.iterations;
     const std::vector<double> e = landmarkErrors(fits[i], truths[i]);
     for (std::size_t l = 0; l < e.size(); ++l)
