@@ -81,6 +81,42 @@ nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel&
   return j;
 }
 
+double percentileOf(std::vector<double> v, double p);
+
+// Runs of consecutive frames with the same nearest handshape: the sequence of
+// shapes a transcriber reads off a video (fingerspelling: one run per held
+// letter, short runs between them for the transitions). A frame without a
+// fit ends a run. Every run is listed; "frames" lets a reader drop the short.
+nlohmann::json segmentsJson(const nlohmann::json& frames) {
+  nlohmann::json segments = nlohmann::json::array();
+  std::string name;
+  std::size_t first = 0;
+  std::vector<double> distances;
+  auto close = [&](std::size_t last) {
+    if (name.empty()) return;
+    segments.push_back({{"name", name},
+                        {"first", first},
+                        {"last", last},
+                        {"frames", last - first + 1},
+                        {"median_distance_mm", number(percentileOf(distances, 0.5))}});
+    name.clear();
+    distances.clear();
+  };
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const nlohmann::json& f = frames[i];
+    const bool matched = f.contains("nearest") && !f["nearest"].empty();
+    const std::string here = matched ? f["nearest"][0]["name"].get<std::string>() : "";
+    if (here != name) {
+      close(i - 1);
+      name = here;
+      first = i;
+    }
+    if (matched) distances.push_back(f["nearest"][0]["distance_mm"].get<double>());
+  }
+  close(frames.size() - 1);
+  return segments;
+}
+
 double percentileOf(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -176,6 +212,7 @@ int runFit(const FitSettings& settings) {
                     {"median_of_frame_median_residual_mm", number(percentileOf(medians, 0.5))},
                     {"median_of_frame_p95_residual_mm", number(percentileOf(p95s, 0.5))},
                     {"p95_of_frame_p95_residual_mm", number(percentileOf(p95s, 0.95))}};
+  out["segments"] = segmentsJson(list);
   out["frames"] = list;
 
   const std::string text = settings.output_format.compact ? out.dump() : out.dump(2);

@@ -111,6 +111,24 @@ TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersIAndK) {
   const int k_frames = countNearest(15, 50, "K");
   EXPECT_GE(k_frames, 30) << "of 36 frames";
   RecordProperty("k_frames_of_36", k_frames);
+  // "segments": the runs of frames with the same nearest shape, in order,
+  // covering every fitted frame once; the letters held longest are K and I.
+  const nlohmann::json& segments = out["segments"];
+  ASSERT_TRUE(segments.is_array());
+  std::size_t next = 0, longest_k = 0, longest_i = 0;
+  for (const nlohmann::json& s : segments) {
+    const std::size_t first = s["first"], last = s["last"];
+    EXPECT_EQ(first, next) << s.dump();
+    EXPECT_EQ(s["frames"].get<std::size_t>(), last - first + 1);
+    for (std::size_t f = first; f <= last; ++f)
+      EXPECT_EQ(out["frames"][f]["nearest"][0]["name"], s["name"]) << "frame " << f;
+    if (s["name"] == "K") longest_k = std::max(longest_k, last - first + 1);
+    if (s["name"] == "I") longest_i = std::max(longest_i, last - first + 1);
+    next = last + 1;
+  }
+  EXPECT_EQ(next, 325u);
+  EXPECT_GE(longest_k, 30u);
+  EXPECT_GE(longest_i, 23u);
 }
 
 }  // namespace
