@@ -84,13 +84,11 @@ def letters(bones, positions):
 
 
 def runs(d):
-    out, frames = [], d["frames"]
-    start = 0
-    for i in range(1, len(frames) + 1):
-        if i == len(frames) or nearest(frames[i]) != nearest(frames[start]):
-            span = f"{start}" if i - 1 == start else f"{start}-{i - 1}"
-            out.append(f"{nearest(frames[start])} {span}")
-            start = i
+    # The CLI's segments: runs of frames with the same nearest shape.
+    out = []
+    for s in d["segments"]:
+        span = f"{s['first']}" if s["first"] == s["last"] else f"{s['first']}-{s['last']}"
+        out.append(f"{s['name']} {span}")
     return ", ".join(out)
 
 
