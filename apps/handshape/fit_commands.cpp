@@ -81,7 +81,14 @@ nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel&
   return j;
 }
 
-double percentileOf(std::vector<double> v, double p);
+double percentileOf(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
 
 // Runs of consecutive frames with the same nearest handshape: the sequence of
 // shapes a transcriber reads off a video (fingerspelling: one run per held
@@ -115,15 +122,6 @@ nlohmann::json segmentsJson(const nlohmann::json& frames) {
   }
   close(frames.size() - 1);
   return segments;
-}
-
-double percentileOf(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(pos);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 void drawProgress(std::size_t done, std::size_t total) {
