@@ -628,6 +628,8 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
   // convergence whatever it touches (Ceres' clamping still keeps it in range).
   constexpr int kMaxRounds = 6;
   constexpr double kLaterRoundsTrustRegionRadius = 100.0;
+  // EndSolveEarly reads the controls as Ceres moves them.
+  so.update_state_every_iteration = true;
   HeldControls held = heldAt(limits, chain_costs, st);
   double initial_cost = 0;
   int successful = 0, unsuccessful = 0;
@@ -636,7 +638,6 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
     const bool last = round + 1 == kMaxRounds;
     EndSolveEarly stop(limits, held, st, !last);
     so.callbacks.assign(1, &stop);
-    so.update_state_every_iteration = true;
     so.max_num_iterations = std::max(1, so.max_num_iterations - successful - unsuccessful);
     // A later round starts at the previous round's solution, where the
     // model was good up to its last steps: a first radius of 100 (10x the

@@ -48,15 +48,9 @@ std::vector<double> landmarkErrors(const HandFit& fit, const SyntheticHand& trut
   return e;
 }
 
-// (1 - u) from + u to, control by control.
-HandshapeControls blend(const HandshapeControls& from, const HandshapeControls& to, double u) {
-  HandshapeControls out;
-  for (int c = 0; c < kControlCount; ++c) {
-    const auto id = static_cast<Control>(c);
-    set(out, id, (1 - u) * get(from, id) + u * get(to, id));
-  }
-  return out;
-}
+// A fingertip, not a joint centre (model-spec §2: in MediaPipe's order every
+// fourth landmark after the wrist is a tip).
+bool isTip(std::size_t landmark) { return landmark > 0 && landmark % 4 == 0; }
 
 // Recomputes h's world landmarks from its controls, root and scale.
 void updateLandmarks(SyntheticHand& h) {
@@ -184,8 +178,7 @@ TEST(Fitter, MedianJointCentreErrorWithFiveMillimetreNoise) {
       const std::vector<double> e = landmarkErrors(fit, truth);
       for (std::size_t i = 0; i < e.size(); ++i) {
         all.push_back(e[i]);
-        const bool tip = i == 4 || i == 8 || i == 12 || i == 16 || i == 20;
-        if (!tip) joints.push_back(e[i]);
+        if (!isTip(i)) joints.push_back(e[i]);
       }
     }
   const double med = median(joints);
@@ -254,7 +247,7 @@ TEST(Fitter, WarmFramesDoNotCrawlAtTheCorrelationsKinks) {
     iterations += fits[i].report.iterations;
     const std::vector<double> e = landmarkErrors(fits[i], truths[i]);
     for (std::size_t l = 0; l < e.size(); ++l)
-      if (l != 4 && l != 8 && l != 12 && l != 16 && l != 20) joints.push_back(e[l]);
+      if (!isTip(l)) joints.push_back(e[l]);
   }
   const double mean = iterations / static_cast<double>(fits.size() - 1);
   RecordProperty("mean_iterations", std::to_string(mean));
@@ -382,7 +375,7 @@ TEST(Fitter, WarmStartsFollowASequence) {
   for (int i = 0; i < 30; ++i) {
     const double u = i / 29.0;
     SyntheticHand h = start;
-    h.controls = blend(from, to, u);
+    h.controls = testing::blend(from, to, u);
     h.root.rotation =
         start.root.rotation * Eigen::AngleAxisd(0.6 * u, Vec3::UnitZ()).toRotationMatrix();
     h.root.translation += Vec3(100 * u, 0, -50 * u);
@@ -426,7 +419,7 @@ TEST(Fitter, WarmStartsFollowAFingerAcrossTheBendHookKink) {
     for (int i = 0; i < 24; ++i) {
       const double u = i / 23.0;
       SyntheticHand h = start;
-      h.controls = blend(from, to, u);
+      h.controls = testing::blend(from, to, u);
       updateLandmarks(h);
       truths.push_back(h);
       frames.push_back(testing::observe(h, sigma, rng));

@@ -71,6 +71,17 @@ inline ObservedLandmarks observe(const SyntheticHand& h, double sigma_mm, std::m
   return o;
 }
 
+/// (1 - u) from + u to, control by control.
+inline HandshapeControls blend(const HandshapeControls& from, const HandshapeControls& to,
+                               double u) {
+  HandshapeControls out;
+  for (int c = 0; c < kControlCount; ++c) {
+    const auto id = static_cast<Control>(c);
+    set(out, id, (1 - u) * get(from, id) + u * get(to, id));
+  }
+  return out;
+}
+
 /// A fingerspelling-like sequence of true hands: each of `shapes` morphs
 /// into the next over `frames_per_shape` frames (controls blended linearly;
 /// 8 frames is a letter every 0.32 s at 25 fps) while the hand turns 0.02 rad
@@ -83,12 +94,8 @@ inline std::vector<SyntheticHand> morphingHands(const HandModel& model,
   SyntheticHand h = syntheticHand(model, shapes.front().controls, rng);
   for (std::size_t s = 0; s + 1 < shapes.size() && hands.size() < count; ++s)
     for (int i = 0; i < frames_per_shape && hands.size() < count; ++i) {
-      const double u = i / static_cast<double>(frames_per_shape);
-      for (int c = 0; c < kControlCount; ++c) {
-        const auto id = static_cast<Control>(c);
-        set(h.controls, id,
-            (1 - u) * get(shapes[s].controls, id) + u * get(shapes[s + 1].controls, id));
-      }
+      h.controls = blend(shapes[s].controls, shapes[s + 1].controls,
+                         i / static_cast<double>(frames_per_shape));
       h.root.rotation = h.root.rotation *
                         Eigen::AngleAxisd(0.02, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
       h.root.translation += Vec3(1.5, -1.0, 0.5);
