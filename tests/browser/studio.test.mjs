@@ -228,8 +228,9 @@ describe('handshape studio in the browser', () => {
     assert.equal(await page.locator('#history li').count(), 3);
 
     // Find it by its handshape too: the nearest sign is itself, 0 mm away.
+    // (The list still holds the gloss search's results until these arrive.)
     await page.click('#find-by-shape');
-    await page.waitForSelector('#sign-results li[data-sign]');
+    await page.waitForFunction(() => / mm/.test(document.querySelector('#sign-results li[data-sign]')?.textContent ?? ''));
     assert.match(await page.textContent('#sign-results li:first-child'), /M-TEST.*0\.0 mm/);
     assert.deepEqual(page.errors, []);
     await page.close();
