@@ -84,7 +84,7 @@ TEST_F(FitCli, RefusesMissingFilesImageCoordinatesAndBadShapes) {
   EXPECT_EQ(shapes.exit_code, 1);
 }
 
-TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersIAndK) {
+TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersKIAndD) {
   ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
   const auto fit = runCommand(kCli + " fit " + shellQuote(kRealData) + " --compact -o " +
                               shellQuote(path("real.json")));
@@ -106,16 +106,21 @@ TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersIAndK) {
   RecordProperty("i_frames_of_26", i_frames);
   // The README says frames 15-50 show H; the video shows K there (index up,
   // middle forward, thumb between them: docs/fitting-real.md has the frame
-  // with MediaPipe's own landmarks). D (130-165) comes out as O, which
-  // docs/fitting-real.md explains, so it is not asserted.
+  // with MediaPipe's own landmarks).
   const int k_frames = countNearest(15, 50, "K");
   EXPECT_GE(k_frames, 30) << "of 36 frames";
   RecordProperty("k_frames_of_36", k_frames);
+  // Frames 130-165 show D with middle, ring and pinky all curved onto the
+  // thumb: the library's round_d (the entry D folds ring and pinky into
+  // the palm, and without round D these frames come out as O).
+  const int d_frames = countNearest(130, 165, "round_d");
+  EXPECT_GE(d_frames, 32) << "of 36 frames";
+  RecordProperty("d_frames_of_36", d_frames);
   // "segments": the runs of frames with the same nearest shape, in order,
-  // covering every fitted frame once; the letters held longest are K and I.
+  // covering every fitted frame once; the letters held longest are K, I and D.
   const nlohmann::json& segments = out["segments"];
   ASSERT_TRUE(segments.is_array());
-  std::size_t next = 0, longest_k = 0, longest_i = 0;
+  std::size_t next = 0, longest_k = 0, longest_i = 0, longest_d = 0;
   for (const nlohmann::json& s : segments) {
     const std::size_t first = s["first"], last = s["last"];
     EXPECT_EQ(first, next) << s.dump();
@@ -124,11 +129,13 @@ TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersIAndK) {
       EXPECT_EQ(out["frames"][f]["nearest"][0]["name"], s["name"]) << "frame " << f;
     if (s["name"] == "K") longest_k = std::max(longest_k, last - first + 1);
     if (s["name"] == "I") longest_i = std::max(longest_i, last - first + 1);
+    if (s["name"] == "round_d") longest_d = std::max(longest_d, last - first + 1);
     next = last + 1;
   }
   EXPECT_EQ(next, 325u);
   EXPECT_GE(longest_k, 30u);
   EXPECT_GE(longest_i, 23u);
+  EXPECT_GE(longest_d, 32u);
 }
 
 }  // namespace

@@ -32,6 +32,13 @@ constexpr double kNoisyMeanIterations = 10.5;
 // (σ = 5 mm, WarmFramesDoNotCrawlAtTheCorrelationsKinks): 11.8 before a
 // solve ended after four rejected steps in a row, 9.8 since.
 constexpr double kWarmMeanIterations = 11.0;
+// How much worse the warm fits of that sequence may be than cold fits of the
+// same frames, median joint-centre error: warm starts and the early ends of
+// solves must not cost accuracy. The sequence's content follows the library
+// (its first 15 shapes), so an absolute bound would move with the library:
+// with round_d in it, cold fits of these frames give 4.08 mm and warm ones
+// 4.13 mm.
+constexpr double kWarmAgainstColdMm = 0.1;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -229,15 +236,17 @@ TEST(Fitter, WarmFramesDoNotCrawlAtTheCorrelationsKinks) {
   // quadratic model is one-sided and step after step is rejected; the fit
   // ends such a solve instead of halving the trust region until the steps no
   // longer cross the kink (fitter.cpp, EndSolveEarly). Accuracy must not
-  // suffer for it.
+  // suffer for it: the warm fits are compared with cold fits of the same
+  // frames.
   std::mt19937 rng(37);
   const std::vector<SyntheticHand> truths =
       testing::morphingHands(model(), testing::libraryHandshapes(), 120, rng);
   std::vector<ObservedLandmarks> frames;
   for (const SyntheticHand& h : truths) frames.push_back(testing::observe(h, kNoiseSigmaMm, rng));
-  const std::vector<HandFit> fits = fitSequence(Fitter(model()), frames);
+  const Fitter fitter(model());
+  const std::vector<HandFit> fits = fitSequence(fitter, frames);
   double iterations = 0;
-  std::vector<double> joints;
+  std::vector<double> joints, cold_joints;
   for (std::size_t i = 1; i < fits.size(); ++i) {
     ASSERT_TRUE(fits[i].report.usable()) << "frame " << i << ": " << fits[i].report.message;
     // The report says why the fit stopped in its own terms, not in the
@@ -246,14 +255,16 @@ TEST(Fitter, WarmFramesDoNotCrawlAtTheCorrelationsKinks) {
         << "frame " << i << ": " << fits[i].report.message;
     iterations += fits[i].report.iterations;
     const std::vector<double> e = landmarkErrors(fits[i], truths[i]);
+    const std::vector<double> e_cold = landmarkErrors(fitter.fit(frames[i]), truths[i]);
     for (std::size_t l = 0; l < e.size(); ++l)
-      if (!isTip(l)) joints.push_back(e[l]);
+      if (!isTip(l)) joints.push_back(e[l]), cold_joints.push_back(e_cold[l]);
   }
   const double mean = iterations / static_cast<double>(fits.size() - 1);
   RecordProperty("mean_iterations", std::to_string(mean));
   RecordProperty("median_joint_centre_error_mm", std::to_string(median(joints)));
+  RecordProperty("cold_median_joint_centre_error_mm", std::to_string(median(cold_joints)));
   EXPECT_LE(mean, kWarmMeanIterations);
-  EXPECT_LE(median(joints), kNoisyMedianErrorMm);
+  EXPECT_LE(median(joints), median(cold_joints) + kWarmAgainstColdMm);
 }
 
 TEST(Fitter, MissingLandmarksAreIgnoredAndReportedAsMissing) {
