@@ -19,14 +19,14 @@ include(Warnings)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)  # the lexicon
-find_package(Ceres 2.1 REQUIRED)  # the handshape library's contact solver
+# Debian's libceres-dev: the handshape library's contact solver and the
+# landmark fitter's solver (src/fitting).
+find_package(Ceres 2.1 REQUIRED)
 # glTF export (src/formats/gltf.cpp): Debian's libtinygltf-dev, a shared
 # library with the implementation compiled in; its header includes
 # <stb_image.h> from libstb-dev's /usr/include/stb.
 find_package(TinyGLTF REQUIRED)
 find_path(HANDSHAPE_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-# The landmark fitter's solver (src/fitting): Debian's libceres-dev.
-find_package(Ceres 2.1 REQUIRED)
 
 add_subdirectory(src)
 
