@@ -35,7 +35,7 @@ constexpr double kWarmMeanIterations = 11.0;
 // How much worse the warm fits of that sequence may be than cold fits of the
 // same frames, median joint-centre error: warm starts and the early ends of
 // solves must not cost accuracy. The sequence's content follows the library
-// (its first 15 shapes), so an absolute bound would move with the library:
+// (its first 16 shapes), so an absolute bound would move with the library:
 // with round_d in it, cold fits of these frames give 4.08 mm and warm ones
 // 4.13 mm.
 constexpr double kWarmAgainstColdMm = 0.1;
@@ -256,8 +256,11 @@ TEST(Fitter, WarmFramesDoNotCrawlAtTheCorrelationsKinks) {
     iterations += fits[i].report.iterations;
     const std::vector<double> e = landmarkErrors(fits[i], truths[i]);
     const std::vector<double> e_cold = landmarkErrors(fitter.fit(frames[i]), truths[i]);
-    for (std::size_t l = 0; l < e.size(); ++l)
-      if (!isTip(l)) joints.push_back(e[l]), cold_joints.push_back(e_cold[l]);
+    for (std::size_t l = 0; l < e.size(); ++l) {
+      if (isTip(l)) continue;
+      joints.push_back(e[l]);
+      cold_joints.push_back(e_cold[l]);
+    }
   }
   const double mean = iterations / static_cast<double>(fits.size() - 1);
   RecordProperty("mean_iterations", std::to_string(mean));
