@@ -59,15 +59,6 @@ std::vector<double> landmarkErrors(const HandFit& fit, const SyntheticHand& trut
 // fourth landmark after the wrist is a tip).
 bool isTip(std::size_t landmark) { return landmark > 0 && landmark % 4 == 0; }
 
-// Recomputes h's world landmarks from its controls, root and scale.
-void updateLandmarks(SyntheticHand& h) {
-  HandFit t;
-  t.controls = h.controls;
-  t.root = h.root;
-  t.scale = h.scale;
-  h.landmarks = t.landmarks(model(), h.side);
-}
-
 // Controls that 21 landmarks determine are recovered to `tol` degrees. Where
 // they do not determine a control, the test checks what they do determine:
 // - bend beyond 90 with hook >= bend - 90: the MCP is at 90 and the PIP is the
@@ -393,7 +384,7 @@ TEST(Fitter, WarmStartsFollowASequence) {
     h.root.rotation =
         start.root.rotation * Eigen::AngleAxisd(0.6 * u, Vec3::UnitZ()).toRotationMatrix();
     h.root.translation += Vec3(100 * u, 0, -50 * u);
-    updateLandmarks(h);
+    testing::updateLandmarks(model(), h);
     truths.push_back(h);
     frames.push_back(testing::observe(h, 0, rng));
   }
@@ -434,7 +425,7 @@ TEST(Fitter, WarmStartsFollowAFingerAcrossTheBendHookKink) {
       const double u = i / 23.0;
       SyntheticHand h = start;
       h.controls = testing::blend(from, to, u);
-      updateLandmarks(h);
+      testing::updateLandmarks(model(), h);
       truths.push_back(h);
       frames.push_back(testing::observe(h, sigma, rng));
     }

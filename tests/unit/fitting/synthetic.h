@@ -27,6 +27,15 @@ struct SyntheticHand {
   std::array<Vec3, kLandmarkCount> landmarks;  ///< world, mm, noise-free
 };
 
+/// Recomputes h's world landmarks from its controls, root and scale.
+inline void updateLandmarks(const HandModel& model, SyntheticHand& h) {
+  HandFit truth;
+  truth.controls = h.controls;
+  truth.root = h.root;
+  truth.scale = h.scale;
+  h.landmarks = truth.landmarks(model, h.side);
+}
+
 inline Mat3 randomRotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Quat q(n(rng), n(rng), n(rng), n(rng));
@@ -44,11 +53,7 @@ inline SyntheticHand syntheticHand(const HandModel& model, const HandshapeContro
   h.root = {randomRotation(rng), Vec3(pos(rng), pos(rng), pos(rng))};
   h.scale = length(rng) / model.handLength();
   h.side = side;
-  HandFit truth;
-  truth.controls = controls;
-  truth.root = h.root;
-  truth.scale = h.scale;
-  h.landmarks = truth.landmarks(model, side);
+  updateLandmarks(model, h);
   return h;
 }
 
@@ -99,11 +104,7 @@ inline std::vector<SyntheticHand> morphingHands(const HandModel& model,
       h.root.rotation = h.root.rotation *
                         Eigen::AngleAxisd(0.02, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
       h.root.translation += Vec3(1.5, -1.0, 0.5);
-      HandFit pose;
-      pose.controls = h.controls;
-      pose.root = h.root;
-      pose.scale = h.scale;
-      h.landmarks = pose.landmarks(model, h.side);
+      updateLandmarks(model, h);
       hands.push_back(h);
     }
   return hands;
