@@ -1,7 +1,8 @@
 // The landmark fitter (docs/fitting.md): Ceres' trust-region solver over the
 // 16 controls (bounded by their ranges, controls.h controlRange), a rigid
-// transform (unit quaternion on Ceres' QuaternionManifold, translation in mm)
-// and a uniform scale (bounded by FitOptions' hand-length range).
+// transform (a rotation vector about an anchor orientation, residuals.h;
+// translation in mm) and a uniform scale (bounded by FitOptions' hand-length
+// range).
 //
 // A left hand is fitted as a right hand: the observations are reflected
 // through the world's y-z plane (S = diag(-1, 1, 1)), a right hand is fitted,
@@ -54,8 +55,12 @@ Mat3 mirrorRotation(const Mat3& r) {
 }
 
 // The fit state in the right-hand frame, laid out as Ceres parameter blocks.
+// The orientation is q; in a problem the rotation block is w, a rotation
+// vector relative to the problem's anchor (residuals.h, SharedRotation),
+// which runSolver keeps at q with w = 0 between solves.
 struct State {
   double q[4] = {1, 0, 0, 0};  // w, x, y, z
+  double w[3] = {0, 0, 0};
   double t[3] = {0, 0, 0};
   double s[1] = {1};
   double thumb[4] = {10, 0, 0, 0};
@@ -482,7 +487,7 @@ ChainSlope chainSlope(const ceres::CostFunction& cost, const State& st, int chai
   const int n = chainSize(chain);
   double residuals[9];
   double jacobian[9 * 4];
-  const double* params[4] = {st.q, st.t, st.s, st.chain(chain)};
+  const double* params[4] = {st.w, st.t, st.s, st.chain(chain)};
   double* jacobians[4] = {nullptr, nullptr, nullptr, jacobian};
   ChainSlope slope;
   if (!cost.Evaluate(params, residuals, jacobians)) return slope;
@@ -536,10 +541,10 @@ double costAt(const ceres::CostFunction* palm_cost,
     HANDSHAPE_ASSERT(ok, "the residual blocks always evaluate");
     for (int i = 0; i < f.num_residuals(); ++i) cost += 0.5 * residuals[i] * residuals[i];
   };
-  const double* palm_params[3] = {st.q, st.t, st.s};
+  const double* palm_params[3] = {st.w, st.t, st.s};
   add(*palm_cost, palm_params);
   for (int chain = 0; chain < 5; ++chain) {
-    const double* params[4] = {st.q, st.t, st.s, st.chain(chain)};
+    const double* params[4] = {st.w, st.t, st.s, st.chain(chain)};
     add(*chain_costs[static_cast<std::size_t>(chain)], params);
   }
   return cost;
@@ -617,12 +622,30 @@ void applyHeld(ceres::Problem& problem, State& st, const HeldControls& held) {
   }
 }
 
+// Moves the rotation vector w into the anchor: R0 <- Exp(w) R0, w <- 0, and
+// sets q to the result.
+void foldRotation(fitting::SharedRotation& rotation, State& st) {
+  const Mat3 r = fitting::rotationAt(rotation, st.w);
+  rotation.setAnchor(r);
+  std::fill(std::begin(st.w), std::end(st.w), 0.0);
+  const Quat q(r);
+  st.q[0] = q.w();
+  st.q[1] = q.x();
+  st.q[2] = q.y();
+  st.q[3] = q.z();
+}
+
+Mat3 rotationOf(const State& st) {
+  return Quat(st.q[0], st.q[1], st.q[2], st.q[3]).normalized().toRotationMatrix();
+}
+
 // Solves `problem` (whose chain blocks are st's) with the bounds handled as
 // an active set (see above). `summary` is the last solve's, with the first
 // solve's initial cost and the iterations of all.
 void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
                            const JointLimits& limits,
-                           const std::array<const ceres::CostFunction*, 5>& chain_costs, State& st,
+                           const std::array<const ceres::CostFunction*, 5>& chain_costs,
+                           fitting::SharedRotation& rotation, State& st,
                            ceres::Solver::Summary& summary) {
   // At most this many updates of the held set; the last solve runs to
   // convergence whatever it touches (Ceres' clamping still keeps it in range).
@@ -644,6 +667,7 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
     // first round's) saves the 2-3 steps of growing the region again.
     if (round == 1) so.initial_trust_region_radius = kLaterRoundsTrustRegionRadius;
     ceres::Solve(so, &problem, &summary);
+    foldRotation(rotation, st);
     // Ceres would report "User callback returned SOLVER_TERMINATE_SUCCESSFULLY".
     if (stop.endedOnRejections())
       summary.message = std::to_string(EndSolveEarly::kMaxRejectedInARow) +
@@ -688,8 +712,12 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
     for (double& v : x.q) v /= norm;
   };
   clampState(st);
+  // The rotation is a rotation vector about an anchor, not a quaternion on
+  // Ceres' QuaternionManifold: 3 Jacobian columns instead of 4 and no
+  // manifold product per block, computed once per evaluation (residuals.h).
+  fitting::SharedRotation rotation(rotationOf(st));
   ceres::Problem problem;
-  problem.AddParameterBlock(st.q, 4, new ceres::QuaternionManifold);
+  problem.AddParameterBlock(st.w, 3);
   problem.AddParameterBlock(st.t, 3);
   problem.AddParameterBlock(st.s, 1);
   problem.SetParameterLowerBound(st.s, 0, s_min);
@@ -716,9 +744,10 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       palm.sqrt_weight[i] = std::sqrt(f.w[l]);
     }
     palm.huber_scale = huber;
+    palm.rotation = &rotation;
     auto* cost = new fitting::PalmCost(palm);
     palm_cost = cost;
-    problem.AddResidualBlock(cost, nullptr, st.q, st.t, st.s);
+    problem.AddResidualBlock(cost, nullptr, st.w, st.t, st.s);
   }
 
   // Chains: positions, or bone directions at the model's bone lengths.
@@ -763,9 +792,10 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       r.target = target;
       r.sqrt_weight = sqrt_weight;
       r.huber_scale = huber;
+      r.rotation = &rotation;
       auto* cost = new fitting::ChainCost<true>(r);
       chain_costs[0] = cost;
-      problem.AddResidualBlock(cost, nullptr, st.q, st.t, st.s, st.thumb);
+      problem.AddResidualBlock(cost, nullptr, st.w, st.t, st.s, st.thumb);
     } else {
       ChainResidual<false> r;
       r.finger = &model.finger(kFingers[static_cast<std::size_t>(chain - 1)]);
@@ -774,19 +804,27 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       r.target = target;
       r.sqrt_weight = sqrt_weight;
       r.huber_scale = huber;
+      r.rotation = &rotation;
       auto* cost = new fitting::ChainCost<false>(r);
       chain_costs[static_cast<std::size_t>(chain)] = cost;
-      problem.AddResidualBlock(cost, nullptr, st.q, st.t, st.s, st.chain(chain));
+      problem.AddResidualBlock(cost, nullptr, st.w, st.t, st.s, st.chain(chain));
     }
   }
 
   bool took_alternative = false;
   if (alternative != nullptr) {
     // Start from the cheaper; st's arrays are the problem's parameter blocks.
+    // Each cost at its own orientation (w = 0 about it).
     State alt = *alternative;
     clampState(alt);
-    took_alternative = costAt(palm_cost, chain_costs, alt) < costAt(palm_cost, chain_costs, st);
-    if (took_alternative) st = alt;
+    rotation.setAnchor(rotationOf(alt));
+    const double alt_cost = costAt(palm_cost, chain_costs, alt);
+    rotation.setAnchor(rotationOf(st));
+    took_alternative = alt_cost < costAt(palm_cost, chain_costs, st);
+    if (took_alternative) {
+      st = alt;
+      rotation.setAnchor(rotationOf(st));
+    }
   }
 
   ceres::Solver::Options so;
@@ -814,7 +852,7 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  solveWithActiveBounds(problem, so, limits, chain_costs, st, summary);
+  solveWithActiveBounds(problem, so, limits, chain_costs, rotation, st, summary);
   return took_alternative;
 }
 

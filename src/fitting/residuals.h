@@ -2,7 +2,8 @@
 // The residual blocks of the landmark fit (private to src/fitting).
 //
 // Parameter blocks (all shared by every residual block):
-//   rotation    [w, x, y, z] unit quaternion, world from palm (QuaternionManifold)
+//   rotation    [x, y, z] rotation vector w (radians, world frame) applied to a
+//               fixed anchor: world from palm R = Exp(w) · R0 (SharedRotation)
 //   translation [x, y, z] mm, world position of the palm origin (the wrist landmark)
 //   scale       [s] fitted hand length / the model's hand length
 //   thumb       [spread, bend, mcp, ip] degrees
@@ -29,6 +30,7 @@
 #include <ceres/rotation.h>
 #include <ceres/sized_cost_function.h>
 #include <cmath>
+#include <limits>
 
 namespace handshape::fitting {
 
@@ -44,13 +46,71 @@ void robustify(Vec3T<T>& r, double sqrt_weight, double huber_scale) {
   r *= T(sqrt_weight);
 }
 
+/// Exp(w) for a rotation vector w (radians): Rodrigues' formula, with
+/// Ceres' first-order form near w = 0, which is exact to first order and so
+/// differentiates correctly there.
 template <class T>
-Mat3T<T> rotationFromQuaternion(const T* q_wxyz) {
+Mat3T<T> rotationFromVector(const T* w) {
   T m[9];
-  ceres::QuaternionToRotation(q_wxyz, m);  // row-major, normalises q
+  ceres::AngleAxisToRotationMatrix(w, ceres::RowMajorAdapter3x3(m));
   Mat3T<T> r;
   r << m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8];
   return r;
+}
+
+/// R(w) = Exp(w) · R0 and dR/dw_k, k = x, y, z.
+struct RotationWithDerivatives {
+  Mat3 r;
+  std::array<Mat3, 3> d;
+};
+
+/// The rotation of one problem, shared by all its residual blocks: the
+/// anchor R0, and R(w) with its derivatives for the last w asked for. Ceres
+/// evaluates the six blocks one after another at the same parameters, so
+/// this computes the rotation once per evaluation rather than once per
+/// block. Not thread-safe: one per problem, evaluated on one thread
+/// (Solver::Options::num_threads = 1).
+class SharedRotation {
+ public:
+  explicit SharedRotation(const Mat3& anchor = Mat3::Identity()) { setAnchor(anchor); }
+
+  const Mat3& anchor() const { return anchor_; }
+  /// Re-anchors (the fitter folds w into R0 between solves, so w stays small).
+  void setAnchor(const Mat3& anchor) {
+    anchor_ = anchor;
+    w_.fill(std::numeric_limits<double>::quiet_NaN());  // no w equals NaN
+  }
+
+  /// R(w) and its derivatives.
+  const RotationWithDerivatives& at(const double* w) const {
+    if (w[0] != w_[0] || w[1] != w_[1] || w[2] != w_[2]) {
+      using J3 = ceres::Jet<double, 3>;
+      const J3 wj[3] = {J3(w[0], 0), J3(w[1], 1), J3(w[2], 2)};
+      const Mat3T<J3> ej = rotationFromVector(wj);
+      Mat3 e;
+      std::array<Mat3, 3> de;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          e(i, j) = ej(i, j).a;
+          for (std::size_t k = 0; k < 3; ++k) de[k](i, j) = ej(i, j).v[static_cast<int>(k)];
+        }
+      value_.r = e * anchor_;
+      for (std::size_t k = 0; k < 3; ++k) value_.d[k] = de[k] * anchor_;
+      w_ = {w[0], w[1], w[2]};
+    }
+    return value_;
+  }
+
+ private:
+  Mat3 anchor_;
+  mutable std::array<double, 3> w_{};
+  mutable RotationWithDerivatives value_;
+};
+
+/// R(w) = Exp(w) · R0 for any scalar (the functors below, for autodiff).
+template <class T>
+Mat3T<T> rotationAt(const SharedRotation& rotation, const T* w) {
+  return rotationFromVector(w) * rotation.anchor().cast<T>();
 }
 
 /// The six palm landmarks: wrist, thumb CMC, four MCPs. Their model
@@ -63,10 +123,11 @@ struct PalmResidual {
   std::array<Vec3, kCount> observed_mm;  ///< world
   std::array<double, kCount> sqrt_weight;
   double huber_scale = 0;
+  const SharedRotation* rotation = nullptr;  ///< the problem's; not owned
 
   template <class T>
-  bool operator()(const T* q, const T* t, const T* s, T* residuals) const {
-    const Mat3T<T> rot = rotationFromQuaternion(q);
+  bool operator()(const T* w, const T* t, const T* s, T* residuals) const {
+    const Mat3T<T> rot = rotationAt(*rotation, w);
     const Vec3T<T> trans(t[0], t[1], t[2]);
     for (int i = 0; i < kCount; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -94,15 +155,22 @@ struct ChainResidual {
   std::array<Vec3, 3> target;  ///< set by the fitter
   std::array<double, 3> sqrt_weight{};
   double huber_scale = 0;
+  const SharedRotation* rotation = nullptr;  ///< the problem's; not owned
 
   template <class T>
-  bool operator()(const T* q, const T* t, const T* s, const T* controls, T* residuals) const {
+  bool operator()(const T* w, const T* t, const T* s, const T* controls, T* residuals) const {
+    return residualsWith(rotationAt(*rotation, w), t, s, controls, residuals);
+  }
+
+  /// The residuals given the rotation (ChainCost passes the shared one).
+  template <class T>
+  bool residualsWith(const Mat3T<T>& rot, const T* t, const T* s, const T* controls,
+                     T* residuals) const {
     ChainLandmarks<T> chain;
     if constexpr (kThumb)
       thumbChainLandmarks(*thumb, *limits, controls, chain);
     else
       fingerChainLandmarks(*finger, *limits, controls, chain);
-    const Mat3T<T> rot = rotationFromQuaternion(q);
     const Vec3T<T> trans(t[0], t[1], t[2]);
     for (int i = 0; i < 3; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -121,36 +189,17 @@ struct ChainResidual {
 // ---------------------------------------------------------------------------
 // The same residuals with hand-assembled Jacobians, which the fitter uses.
 //
-// Differentiating the functors above with 11- or 12-wide Jets costs most of a
+// Differentiating the functors above with 10- or 11-wide Jets costs most of a
 // fit's time, because every operation of the chain carries the rigid pose's
-// 8 derivatives. Here only the chain's landmarks are differentiated by Jets
-// (3 or 4 wide, its own controls), the quaternion's rotation by 4-wide Jets
-// once per block, and the rest is the chain rule written out:
+// 7 derivatives. Here only the chain's landmarks are differentiated by Jets
+// (3 or 4 wide, its own controls), the rotation by 3-wide Jets once per
+// evaluation (SharedRotation), and the rest is the chain rule written out:
 //   e      = R (s p) + t - o                  (positions)
 //   e      = s (R (p_k+1 - p_k) - target)      (bone directions)
 //   r      = sqrt(w) g(|e|²) e
 //   dr/dx  = sqrt(w) (g I + 2 g'(|e|²) e eᵀ) de/dx.
 // tests/unit/fitting/jacobian_test.cpp checks these Jacobians against the
 // functors' autodiff ones and against finite differences.
-
-/// R(q) (normalised) and dR/dq_i, i = w, x, y, z.
-struct RotationWithDerivatives {
-  Mat3 r;
-  std::array<Mat3, 4> d;
-};
-
-inline RotationWithDerivatives rotationWithDerivatives(const double* q) {
-  using J4 = ceres::Jet<double, 4>;
-  const J4 qj[4] = {J4(q[0], 0), J4(q[1], 1), J4(q[2], 2), J4(q[3], 3)};
-  const Mat3T<J4> rj = rotationFromQuaternion(qj);
-  RotationWithDerivatives out;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      out.r(i, j) = rj(i, j).a;
-      for (std::size_t k = 0; k < 4; ++k) out.d[k](i, j) = rj(i, j).v[static_cast<int>(k)];
-    }
-  return out;
-}
 
 /// Applies weight and Huber factor to e and, if `jac` is given, to its
 /// Jacobian (3 × cols, row-major, `cols` columns) in place.
@@ -178,44 +227,42 @@ inline void robustifyWithJacobian(Vec3& e, double* jac, int cols, double sqrt_we
 }
 
 /// PalmResidual with hand-assembled Jacobians.
-class PalmCost : public ceres::SizedCostFunction<18, 4, 3, 1> {
+class PalmCost : public ceres::SizedCostFunction<18, 3, 3, 1> {
  public:
   explicit PalmCost(const PalmResidual& data) : data_(data) {}
 
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
-    const double* q = params[0];
+    const RotationWithDerivatives& rot = data_.rotation->at(params[0]);
     const Vec3 t(params[1][0], params[1][1], params[1][2]);
     const double s = params[2][0];
     const bool want = jacobians != nullptr;
-    const RotationWithDerivatives rot =
-        want ? rotationWithDerivatives(q) : RotationWithDerivatives{rotationFromQuaternion(q), {}};
     for (int i = 0; i < PalmResidual::kCount; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const Vec3& p = data_.model_mm[k];
       const Vec3 rp = rot.r * p;
       Vec3 e = s * rp + t - data_.observed_mm[k];
-      // One 3 × 8 row block: [q (4) | t (3) | s (1)].
-      double jac[3 * 8];
+      // One 3 × 7 row block: [w (3) | t (3) | s (1)].
+      double jac[3 * 7];
       if (want) {
-        for (int c = 0; c < 4; ++c) {
-          const Vec3 dq = s * (rot.d[static_cast<std::size_t>(c)] * p);
-          for (int row = 0; row < 3; ++row) jac[row * 8 + c] = dq[row];
+        for (int c = 0; c < 3; ++c) {
+          const Vec3 dw = s * (rot.d[static_cast<std::size_t>(c)] * p);
+          for (int row = 0; row < 3; ++row) jac[row * 7 + c] = dw[row];
         }
         for (int row = 0; row < 3; ++row) {
-          for (int c = 0; c < 3; ++c) jac[row * 8 + 4 + c] = row == c ? 1.0 : 0.0;
-          jac[row * 8 + 7] = rp[row];
+          for (int c = 0; c < 3; ++c) jac[row * 7 + 3 + c] = row == c ? 1.0 : 0.0;
+          jac[row * 7 + 6] = rp[row];
         }
       }
-      robustifyWithJacobian(e, want ? jac : nullptr, 8, data_.sqrt_weight[k], data_.huber_scale);
+      robustifyWithJacobian(e, want ? jac : nullptr, 7, data_.sqrt_weight[k], data_.huber_scale);
       for (int row = 0; row < 3; ++row) residuals[3 * i + row] = e[row];
       if (!want) continue;
       for (int row = 0; row < 3; ++row) {
         const int r = 3 * i + row;
         if (jacobians[0] != nullptr)
-          for (int c = 0; c < 4; ++c) jacobians[0][r * 4 + c] = jac[row * 8 + c];
+          for (int c = 0; c < 3; ++c) jacobians[0][r * 3 + c] = jac[row * 7 + c];
         if (jacobians[1] != nullptr)
-          for (int c = 0; c < 3; ++c) jacobians[1][r * 3 + c] = jac[row * 8 + 4 + c];
-        if (jacobians[2] != nullptr) jacobians[2][r] = jac[row * 8 + 7];
+          for (int c = 0; c < 3; ++c) jacobians[1][r * 3 + c] = jac[row * 7 + 3 + c];
+        if (jacobians[2] != nullptr) jacobians[2][r] = jac[row * 7 + 6];
       }
     }
     return true;
@@ -227,17 +274,18 @@ class PalmCost : public ceres::SizedCostFunction<18, 4, 3, 1> {
 
 /// ChainResidual with hand-assembled Jacobians.
 template <bool kThumb>
-class ChainCost : public ceres::SizedCostFunction<9, 4, 3, 1, ChainResidual<kThumb>::kControls> {
+class ChainCost : public ceres::SizedCostFunction<9, 3, 3, 1, ChainResidual<kThumb>::kControls> {
  public:
   static constexpr int kN = ChainResidual<kThumb>::kControls;
   explicit ChainCost(const ChainResidual<kThumb>& data) : data_(data) {}
 
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    const RotationWithDerivatives& rot = data_.rotation->at(params[0]);
     // Residuals alone (the solver's cost of a candidate step): the functor
     // in plain doubles, without the Jets.
-    if (jacobians == nullptr) return data_(params[0], params[1], params[2], params[3], residuals);
+    if (jacobians == nullptr)
+      return data_.residualsWith(rot.r, params[1], params[2], params[3], residuals);
     using JN = ceres::Jet<double, kN>;
-    const double* q = params[0];
     const Vec3 t(params[1][0], params[1][1], params[1][2]);
     const double s = params[2][0];
     const bool want = true;
@@ -248,9 +296,7 @@ class ChainCost : public ceres::SizedCostFunction<9, 4, 3, 1, ChainResidual<kThu
       thumbChainLandmarks(*data_.thumb, *data_.limits, controls.data(), chain);
     else
       fingerChainLandmarks(*data_.finger, *data_.limits, controls.data(), chain);
-    const RotationWithDerivatives rot =
-        want ? rotationWithDerivatives(q) : RotationWithDerivatives{rotationFromQuaternion(q), {}};
-    constexpr int kCols = 8 + kN;  // [q (4) | t (3) | s (1) | controls (kN)]
+    constexpr int kCols = 7 + kN;  // [w (3) | t (3) | s (1) | controls (kN)]
     for (int i = 0; i < 3; ++i) {
       const auto k = static_cast<std::size_t>(i);
       // p (the landmark, or the bone ending at it) and dp/dcontrols.
@@ -270,17 +316,17 @@ class ChainCost : public ceres::SizedCostFunction<9, 4, 3, 1, ChainResidual<kThu
       else
         e = s * rp + t - data_.target[k];
       if (want) {
-        for (int c = 0; c < 4; ++c) {
-          const Vec3 dq = s * (rot.d[static_cast<std::size_t>(c)] * p);
-          for (int row = 0; row < 3; ++row) jac[row * kCols + c] = dq[row];
+        for (int c = 0; c < 3; ++c) {
+          const Vec3 dw = s * (rot.d[static_cast<std::size_t>(c)] * p);
+          for (int row = 0; row < 3; ++row) jac[row * kCols + c] = dw[row];
         }
         const Vec3 ds = data_.bone_directions ? Vec3(rp - data_.target[k]) : rp;
         const Eigen::Matrix<double, 3, kN> dc = s * (rot.r * dp);
         for (int row = 0; row < 3; ++row) {
           for (int c = 0; c < 3; ++c)
-            jac[row * kCols + 4 + c] = !data_.bone_directions && row == c ? 1.0 : 0.0;
-          jac[row * kCols + 7] = ds[row];
-          for (int c = 0; c < kN; ++c) jac[row * kCols + 8 + c] = dc(row, c);
+            jac[row * kCols + 3 + c] = !data_.bone_directions && row == c ? 1.0 : 0.0;
+          jac[row * kCols + 6] = ds[row];
+          for (int c = 0; c < kN; ++c) jac[row * kCols + 7 + c] = dc(row, c);
         }
       }
       robustifyWithJacobian(e, want ? jac : nullptr, kCols, data_.sqrt_weight[k],
@@ -290,12 +336,12 @@ class ChainCost : public ceres::SizedCostFunction<9, 4, 3, 1, ChainResidual<kThu
       for (int row = 0; row < 3; ++row) {
         const int r = 3 * i + row;
         if (jacobians[0] != nullptr)
-          for (int c = 0; c < 4; ++c) jacobians[0][r * 4 + c] = jac[row * kCols + c];
+          for (int c = 0; c < 3; ++c) jacobians[0][r * 3 + c] = jac[row * kCols + c];
         if (jacobians[1] != nullptr)
-          for (int c = 0; c < 3; ++c) jacobians[1][r * 3 + c] = jac[row * kCols + 4 + c];
-        if (jacobians[2] != nullptr) jacobians[2][r] = jac[row * kCols + 7];
+          for (int c = 0; c < 3; ++c) jacobians[1][r * 3 + c] = jac[row * kCols + 3 + c];
+        if (jacobians[2] != nullptr) jacobians[2][r] = jac[row * kCols + 6];
         if (jacobians[3] != nullptr)
-          for (int c = 0; c < kN; ++c) jacobians[3][r * kN + c] = jac[row * kCols + 8 + c];
+          for (int c = 0; c < kN; ++c) jacobians[3][r * kN + c] = jac[row * kCols + 7 + c];
       }
     }
     return true;

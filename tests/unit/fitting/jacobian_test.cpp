@@ -76,7 +76,8 @@ bool nearKink(const HandshapeControls& c) {
 }
 
 struct Point {
-  double q[4], t[3], s[1];
+  fitting::SharedRotation rotation;  // the anchor
+  double w[3], t[3], s[1];
   HandshapeControls controls;
   std::array<Vec3, kLandmarkCount> observed;
 };
@@ -88,12 +89,11 @@ Point randomPoint(std::mt19937& rng) {
     p.controls = testing::randomControls(model, rng);
   } while (nearKink(p.controls));
   const testing::SyntheticHand h = testing::syntheticHand(model, p.controls, rng);
-  const Quat q(h.root.rotation);
-  // Deliberately not unit length: the residuals normalise the quaternion.
-  p.q[0] = 1.3 * q.w();
-  p.q[1] = 1.3 * q.x();
-  p.q[2] = 1.3 * q.y();
-  p.q[3] = 1.3 * q.z();
+  // The hand's rotation as w = a rotation vector of up to ~0.7 rad about an
+  // anchor: the derivatives of Exp(w) are checked away from w = 0 too.
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  for (double& wi : p.w) wi = u(rng);
+  p.rotation.setAnchor(fitting::rotationFromVector(p.w).transpose() * h.root.rotation);
   for (int i = 0; i < 3; ++i) p.t[i] = h.root.translation[i];
   p.s[0] = h.scale;
   // Observations 0-40 mm away: some landmarks inside the Huber zone, some beyond.
@@ -139,11 +139,12 @@ TEST(FitterJacobians, PalmBlockMatchesFiniteDifferences) {
       functor->sqrt_weight[i] = 0.5 + 0.1 * static_cast<double>(i);
     }
     functor->huber_scale = kHuberScaleMm;
+    functor->rotation = &p.rotation;
     const PalmCost analytic(*functor);
-    ceres::AutoDiffCostFunction<PalmResidual, 18, 4, 3, 1> cost(functor);
-    expectJacobiansMatch(cost, {p.q, p.t, p.s});
-    expectJacobiansMatch(analytic, {p.q, p.t, p.s});
-    expectSameEvaluation(analytic, cost, {p.q, p.t, p.s});
+    ceres::AutoDiffCostFunction<PalmResidual, 18, 3, 3, 1> cost(functor);
+    expectJacobiansMatch(cost, {p.w, p.t, p.s});
+    expectJacobiansMatch(analytic, {p.w, p.t, p.s});
+    expectSameEvaluation(analytic, cost, {p.w, p.t, p.s});
   }
 }
 
@@ -159,6 +160,7 @@ void checkChains(bool bone_directions, unsigned seed) {
       functor->limits = &model.limits();
       functor->bone_directions = bone_directions;
       functor->huber_scale = kHuberScaleMm;
+      functor->rotation = &p.rotation;
       int l0 = 1;
       double controls[4];
       if constexpr (kThumb) {
@@ -184,10 +186,10 @@ void checkChains(bool bone_directions, unsigned seed) {
         functor->sqrt_weight[k] = 1.0 - 0.2 * static_cast<double>(k);
       }
       const ChainCost<kThumb> analytic(*functor);
-      ceres::AutoDiffCostFunction<ChainResidual<kThumb>, 9, 4, 3, 1, kThumb ? 4 : 3> cost(functor);
-      expectJacobiansMatch(cost, {p.q, p.t, p.s, controls});
-      expectJacobiansMatch(analytic, {p.q, p.t, p.s, controls});
-      expectSameEvaluation(analytic, cost, {p.q, p.t, p.s, controls});
+      ceres::AutoDiffCostFunction<ChainResidual<kThumb>, 9, 3, 3, 1, kThumb ? 4 : 3> cost(functor);
+      expectJacobiansMatch(cost, {p.w, p.t, p.s, controls});
+      expectJacobiansMatch(analytic, {p.w, p.t, p.s, controls});
+      expectSameEvaluation(analytic, cost, {p.w, p.t, p.s, controls});
     }
   }
 }
