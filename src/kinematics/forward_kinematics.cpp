@@ -23,6 +23,8 @@
 
 #include "handshape/kinematics/forward_kinematics.h"
 
+#include "handshape/core/assert.h"
+
 #include "sincos.h"
 
 namespace handshape {
@@ -177,6 +179,12 @@ void forwardKinematics(const HandModel& model, const JointAngles& angles, HandPo
 void poseFromControls(const HandModel& model, const HandshapeControls& controls, HandPose& out,
                       ClampReport* report, const PoseOptions& options) {
   forwardKinematics(model, jointAngles(model, controls, report), out, options);
+}
+
+void sinCos(std::span<const double> radians, std::span<double> sines, std::span<double> cosines) {
+  HANDSHAPE_ASSERT(sines.size() == radians.size() && cosines.size() == radians.size(),
+                   "sinCos: the three spans must have the same size");
+  detail::sinCos(radians.data(), sines.data(), cosines.data(), static_cast<int>(radians.size()));
 }
 
 }  // namespace handshape

@@ -16,12 +16,14 @@
 
 #include "handshape/controls/controls.h"
 #include "handshape/core/math.h"
+#include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/model/hand_model.h"
 
 #include <Eigen/Core>
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace handshape::fitting {
 
@@ -49,12 +51,35 @@ T maxT(const T& a, const T& b) {
   return a < b ? b : a;
 }
 
-// R_x(a) · R_z(b) · R_y(c) in closed form (forward_kinematics.cpp: rotationXZY).
+// The sines and cosines of a chain's angles in one call to sinCos() (the
+// kernel forwardKinematics uses; glibc's sincos per angle took 5% of a fit),
+// for doubles or Ceres Jets (members a and v), which get the chain rule:
+// sin' = cos, cos' = -sin.
+template <class T, std::size_t N>
+void sinCosAll(const std::array<T, N>& x, std::array<T, N>& s, std::array<T, N>& c) {
+  std::array<double, N> xv, sv, cv;
+  for (std::size_t i = 0; i < N; ++i) {
+    if constexpr (std::is_same_v<T, double>)
+      xv[i] = x[i];
+    else
+      xv[i] = x[i].a;
+  }
+  sinCos(xv, sv, cv);
+  for (std::size_t i = 0; i < N; ++i) {
+    if constexpr (std::is_same_v<T, double>) {
+      s[i] = sv[i];
+      c[i] = cv[i];
+    } else {
+      s[i] = T(sv[i], cv[i] * x[i].v);
+      c[i] = T(cv[i], -sv[i] * x[i].v);
+    }
+  }
+}
+
+// R_x(a) · R_z(b) · R_y(c) in closed form from the angles' sines and cosines
+// (forward_kinematics.cpp: rotationXZY).
 template <class T>
-Mat3T<T> rotationXZY(const T& a, const T& b, const T& c) {
-  using std::cos;
-  using std::sin;
-  const T ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
+Mat3T<T> rotationXZY(const T& sa, const T& ca, const T& sb, const T& cb, const T& sc, const T& cc) {
   Mat3T<T> r;
   r << cb * cc, -sb, cb * sc,                                   //
       ca * sb * cc + sa * sc, ca * cb, ca * sb * sc - sa * cc,  //
@@ -62,12 +87,18 @@ Mat3T<T> rotationXZY(const T& a, const T& b, const T& c) {
   return r;
 }
 
-// R_z(a) · R_x(b) · R_z(c) in closed form (forward_kinematics.cpp: rotationZXZ).
+// R_x(a) · R_z(b) · R_y(c) from the angles.
 template <class T>
-Mat3T<T> rotationZXZ(const T& a, const T& b, const T& c) {
-  using std::cos;
-  using std::sin;
-  const T ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
+Mat3T<T> rotationXZY(const T& a, const T& b, const T& c) {
+  std::array<T, 3> s, co;
+  sinCosAll(std::array<T, 3>{a, b, c}, s, co);
+  return rotationXZY(s[0], co[0], s[1], co[1], s[2], co[2]);
+}
+
+// R_z(a) · R_x(b) · R_z(c) in closed form from the angles' sines and cosines
+// (forward_kinematics.cpp: rotationZXZ).
+template <class T>
+Mat3T<T> rotationZXZ(const T& sa, const T& ca, const T& sb, const T& cb, const T& sc, const T& cc) {
   Mat3T<T> r;
   r << ca * cc - sa * cb * sc, -ca * sc - sa * cb * cc, sa * sb,  //
       sa * cc + ca * cb * sc, -sa * sc + ca * cb * cc, -ca * sb,  //
@@ -75,12 +106,18 @@ Mat3T<T> rotationZXZ(const T& a, const T& b, const T& c) {
   return r;
 }
 
-// R · R_y(angle), touching only the two columns that change.
+// R_z(a) · R_x(b) · R_z(c) from the angles.
 template <class T>
-void postRotateY(Mat3T<T>& r, const T& angle) {
-  using std::cos;
-  using std::sin;
-  const T c = cos(angle), s = sin(angle);
+Mat3T<T> rotationZXZ(const T& a, const T& b, const T& c) {
+  std::array<T, 3> s, co;
+  sinCosAll(std::array<T, 3>{a, b, c}, s, co);
+  return rotationZXZ(s[0], co[0], s[1], co[1], s[2], co[2]);
+}
+
+// R · R_y(angle) given the angle's sine s and cosine c, touching only the
+// two columns that change.
+template <class T>
+void postRotateY(Mat3T<T>& r, const T& s, const T& c) {
   const Vec3T<T> x = r.col(0), z = r.col(2);
   r.col(0) = c * x - s * z;
   r.col(2) = s * x + c * z;
@@ -110,14 +147,17 @@ void fingerChainLandmarks(const FingerGeometry& g, const JointLimits& limits, co
   const T pip = detail::maxT(pip_from_bend, hook);
   const T dip = detail::clampT(T(hook * (2.0 / 3.0)), limits.finger_dip.min, limits.finger_dip.max);
 
-  Mat3T<T> r =
-      detail::rotationXZY(T(g.radiation) + spread * kDegToRad,
-                          T(g.convergence_twist) + twist * kDegToRad, mcp_bend * kDegToRad);
+  std::array<T, 5> s, c;
+  detail::sinCosAll(std::array<T, 5>{T(g.radiation) + spread * kDegToRad,
+                                     T(g.convergence_twist) + twist * kDegToRad,
+                                     mcp_bend * kDegToRad, T(pip * kDegToRad), T(dip * kDegToRad)},
+                    s, c);
+  Mat3T<T> r = detail::rotationXZY(s[0], c[0], s[1], c[1], s[2], c[2]);
   out[0] = g.mcp_position.cast<T>();
   out[1] = out[0] + T(g.proximal_length) * r.col(2);
-  detail::postRotateY(r, T(pip * kDegToRad));
+  detail::postRotateY(r, s[3], c[3]);
   out[2] = out[1] + T(g.middle_length) * r.col(2);
-  detail::postRotateY(r, T(dip * kDegToRad));
+  detail::postRotateY(r, s[4], c[4]);
   out[3] = out[2] + T(g.distal_length) * r.col(2);
 }
 
@@ -139,13 +179,17 @@ void thumbChainLandmarks(const ThumbGeometry& g, const JointLimits& limits, cons
   const T twist =
       limits.thumb_cmc_twist.min + limits.thumb_cmc_twist.span() * spread_factor * bend_factor;
 
-  Mat3T<T> r = detail::rotationZXZ(T(-bend * kDegToRad), T(-spread * kDegToRad),
-                                   T(g.rest_twist) + twist * kDegToRad);
+  std::array<T, 5> s, c;
+  detail::sinCosAll(
+      std::array<T, 5>{T(-bend * kDegToRad), T(-spread * kDegToRad),
+                       T(g.rest_twist) + twist * kDegToRad, T(mcp * kDegToRad), T(ip * kDegToRad)},
+      s, c);
+  Mat3T<T> r = detail::rotationZXZ(s[0], c[0], s[1], c[1], s[2], c[2]);
   out[0] = g.cmc_position.cast<T>();
   out[1] = out[0] + T(g.metacarpal_length) * r.col(2);
-  detail::postRotateY(r, T(mcp * kDegToRad));
+  detail::postRotateY(r, s[3], c[3]);
   out[2] = out[1] + T(g.proximal_length) * r.col(2);
-  detail::postRotateY(r, T(ip * kDegToRad));
+  detail::postRotateY(r, s[4], c[4]);
   out[3] = out[2] + T(g.distal_length) * r.col(2);
 }
 

@@ -35,6 +35,12 @@ void forwardKinematics(const HandModel& model, const JointAngles& angles, HandPo
 void poseFromControls(const HandModel& model, const HandshapeControls& controls, HandPose& out,
                       ClampReport* report = nullptr, const PoseOptions& options = {});
 
+/// The sines and cosines of angles (radians), with the kernel that
+/// forwardKinematics uses (0.78 ulp of 1; std::sin and std::cos for the whole
+/// span if any |angle| > 1e6 or is not finite). All three spans have the same
+/// size. For the fitter's templated kinematics (fitting/templated_kinematics.h).
+void sinCos(std::span<const double> radians, std::span<double> sines, std::span<double> cosines);
+
 /// Batched landmarks for many poses in single precision (right hand, palm
 /// frame): `out` holds 21 × 3 floats per pose, [pose][landmark][xyz].
 /// Controls are clamped; clamps are not reported (check them one by one when

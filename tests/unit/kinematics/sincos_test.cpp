@@ -3,6 +3,8 @@
 
 #include "kinematics/sincos.h"
 
+#include "handshape/kinematics/forward_kinematics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -109,6 +111,19 @@ TEST(SinCos, ArrayMatchesTheKernelWithinTheDomain) {
     sinCosKernel(x[i], si, ci);
     EXPECT_EQ(s[i], si);
     EXPECT_EQ(c[i], ci);
+  }
+}
+
+// handshape::sinCos, the public entry the fitter's templated kinematics use,
+// is the same array function over spans.
+TEST(SinCos, PublicSpanVersionIsTheArrayFunction) {
+  for (double odd_one : {0.25, 3.0e7}) {  // inside the domain, and the fallback
+    const std::vector<double> x = {0.5, odd_one, -2.0, 1.0e5};
+    std::vector<double> s(x.size()), c(x.size()), s_ref(x.size()), c_ref(x.size());
+    handshape::sinCos(x, s, c);
+    sinCos(x.data(), s_ref.data(), c_ref.data(), static_cast<int>(x.size()));
+    EXPECT_EQ(s, s_ref) << odd_one;
+    EXPECT_EQ(c, c_ref) << odd_one;
   }
 }
 
