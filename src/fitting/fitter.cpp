@@ -663,8 +663,8 @@ void solveWithActiveBounds(ceres::Problem& problem, ceres::Solver::Options so,
     so.callbacks.assign(1, &stop);
     so.max_num_iterations = std::max(1, so.max_num_iterations - successful - unsuccessful);
     // A later round starts at the previous round's solution, where the
-    // model was good up to its last steps: a first radius of 100 (10x the
-    // first round's) saves the 2-3 steps of growing the region again.
+    // model was good up to its last steps: a first radius of 100 (3x the
+    // first round's) saves the steps of growing the region again.
     if (round == 1) so.initial_trust_region_radius = kLaterRoundsTrustRegionRadius;
     ceres::Solve(so, &problem, &summary);
     foldRotation(rotation, st);
@@ -833,12 +833,16 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   // Levenberg-Marquardt within 10%, a little less on warm frames, which are
   // what sequences fit (docs/fitting.md, "Solver").
   so.trust_region_strategy_type = ceres::DOGLEG;
-  // The first trust region, in Ceres' Jacobi-scaled parameters. Ceres'
-  // default, 1e4, makes the first step a full Gauss-Newton step; from there
-  // two shapes of the missing-landmark test ended in another minimum, with
-  // dogleg and with LM. Radii from 1 to 30 recovered them all and gave the
-  // same noise figures.
-  so.initial_trust_region_radius = 10.0;
+  // The trust region in the parameters' own units, not Jacobi-scaled: the
+  // first step moves the 16 controls by at most 30 degrees together (the
+  // norm of their change) and the wrist by at most 30 mm; the rotation
+  // (radians) and the scale (a ratio near 1) are in effect free. Scaled, the
+  // radius had to stay small (10) for the few fits a long first step sends
+  // to another minimum, and that also held back the rotation, so most
+  // frames spent two steps growing the region; this is 10% faster per frame
+  // (docs/fitting.md, "Solver": where 20 and 40 fail).
+  so.jacobi_scaling = false;
+  so.initial_trust_region_radius = 30.0;
   // 24 parameters: the dense normal equations are the cheapest exact solve.
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   // With bounds, Ceres by default line-searches along the projected step,

@@ -279,7 +279,7 @@ TEST(Fitter, MissingLandmarksAreIgnoredAndReportedAsMissing) {
     EXPECT_FALSE(fit.report.residual_mm[index(Landmark::MiddlePip)].has_value());
     EXPECT_TRUE(fit.report.residual_mm[index(Landmark::MiddleDip)].has_value());
     // M and N (fingers draped over the thumb) with these three landmarks
-    // gone converge to another minimum (RMS residual 1.6 and 3.2 mm on
+    // gone converge to another minimum (RMS residual 1.5 and 3.2 mm on
     // noise-free input): the solver is local. Recorded in docs/fitting.md.
     if (shape.name == "m" || shape.name == "n") {
       EXPECT_LT(fit.report.rmsResidualMm(), 5.0) << shape.name;
