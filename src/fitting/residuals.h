@@ -191,9 +191,10 @@ struct ChainResidual {
 //
 // Differentiating the functors above with 10- or 11-wide Jets costs most of a
 // fit's time, because every operation of the chain carries the rigid pose's
-// 7 derivatives. Here only the chain's landmarks are differentiated by Jets
-// (3 or 4 wide, its own controls), the rotation by 3-wide Jets once per
-// evaluation (SharedRotation), and the rest is the chain rule written out:
+// 7 derivatives. Here a finger's landmarks are differentiated in closed form
+// (fingerChainLandmarksWithDerivatives), the thumb's by 4-wide Jets (its own
+// controls), the rotation by 3-wide Jets once per evaluation
+// (SharedRotation), and the rest is the chain rule written out:
 //   e      = R (s p) + t - o                  (positions)
 //   e      = s (R (p_k+1 - p_k) - target)      (bone directions)
 //   r      = sqrt(w) g(|e|²) e
@@ -285,29 +286,35 @@ class ChainCost : public ceres::SizedCostFunction<9, 3, 3, 1, ChainResidual<kThu
     // in plain doubles, without the Jets.
     if (jacobians == nullptr)
       return data_.residualsWith(rot.r, params[1], params[2], params[3], residuals);
-    using JN = ceres::Jet<double, kN>;
     const Vec3 t(params[1][0], params[1][1], params[1][2]);
     const double s = params[2][0];
     const bool want = true;
-    std::array<JN, static_cast<std::size_t>(kN)> controls;
-    for (int i = 0; i < kN; ++i) controls[static_cast<std::size_t>(i)] = JN(params[3][i], i);
-    ChainLandmarks<JN> chain;
-    if constexpr (kThumb)
-      thumbChainLandmarks(*data_.thumb, *data_.limits, controls.data(), chain);
-    else
-      fingerChainLandmarks(*data_.finger, *data_.limits, controls.data(), chain);
+    // The chain's landmarks and their derivatives in the controls: the
+    // finger's written out, the thumb's by 4-wide Jets.
+    ChainLandmarks<double> chain;
+    std::array<Eigen::Matrix<double, 3, kN>, 4> d_chain;
+    if constexpr (kThumb) {
+      using J4 = ceres::Jet<double, kN>;
+      std::array<J4, static_cast<std::size_t>(kN)> controls;
+      for (int i = 0; i < kN; ++i) controls[static_cast<std::size_t>(i)] = J4(params[3][i], i);
+      ChainLandmarks<J4> jets;
+      thumbChainLandmarks(*data_.thumb, *data_.limits, controls.data(), jets);
+      for (std::size_t k = 0; k < 4; ++k)
+        for (int row = 0; row < 3; ++row) {
+          chain[k][row] = jets[k][row].a;
+          for (int c = 0; c < kN; ++c) d_chain[k](row, c) = jets[k][row].v[c];
+        }
+    } else {
+      fingerChainLandmarksWithDerivatives(*data_.finger, *data_.limits, params[3], chain, d_chain);
+    }
     constexpr int kCols = 7 + kN;  // [w (3) | t (3) | s (1) | controls (kN)]
     for (int i = 0; i < 3; ++i) {
       const auto k = static_cast<std::size_t>(i);
       // p (the landmark, or the bone ending at it) and dp/dcontrols.
-      Vec3 p;
-      Eigen::Matrix<double, 3, kN> dp;
-      for (int row = 0; row < 3; ++row) {
-        const JN v =
-            data_.bone_directions ? JN(chain[k + 1][row] - chain[k][row]) : chain[k + 1][row];
-        p[row] = v.a;
-        for (int c = 0; c < kN; ++c) dp(row, c) = v.v[c];
-      }
+      const Vec3 p = data_.bone_directions ? Vec3(chain[k + 1] - chain[k]) : chain[k + 1];
+      const Eigen::Matrix<double, 3, kN> dp =
+          data_.bone_directions ? Eigen::Matrix<double, 3, kN>(d_chain[k + 1] - d_chain[k])
+                                : d_chain[k + 1];
       const Vec3 rp = rot.r * p;
       Vec3 e;
       double jac[3 * static_cast<std::size_t>(kCols)];

@@ -9,6 +9,7 @@
 
 #include "support/tolerances.h"
 #include "synthetic.h"
+#include <ceres/jet.h>
 #include <random>
 
 namespace handshape {
@@ -68,6 +69,49 @@ TEST(TemplatedKinematics, MatchesAtTheCorrelationKinks) {
   c.fingers[2] = {30.0, 210.0, 120.0};
   c.fingers[3] = {0.0, -15.0, 0.0};
   expectChainsMatchFk(model, c);
+}
+
+// The written-out finger derivatives are the Jets' to rounding.
+constexpr double kDerivativeVsJetsMmPerDeg = 1e-12;
+constexpr double kPositionVsTemplatedMm = 1e-12;
+
+void expectFingerDerivativesMatchJets(const HandModel& model, const FingerControls& fc) {
+  using J3 = ceres::Jet<double, 3>;
+  for (Finger f : kFingers) {
+    const double controls[3] = {fc.spread, fc.bend, fc.hook};
+    fitting::ChainLandmarks<double> chain;
+    std::array<Mat3, 4> d;
+    fitting::fingerChainLandmarksWithDerivatives(model.finger(f), model.limits(), controls, chain,
+                                                 d);
+    const J3 jets_in[3] = {J3(fc.spread, 0), J3(fc.bend, 1), J3(fc.hook, 2)};
+    fitting::ChainLandmarks<J3> jets;
+    fitting::fingerChainLandmarks(model.finger(f), model.limits(), jets_in, jets);
+    for (std::size_t k = 0; k < 4; ++k)
+      for (int row = 0; row < 3; ++row) {
+        EXPECT_NEAR(chain[k][row], jets[k][row].a, kPositionVsTemplatedMm)
+            << name(f) << " landmark " << k;
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(d[k](row, c), jets[k][row].v[c], kDerivativeVsJetsMmPerDeg)
+              << name(f) << " landmark " << k << " row " << row << " control " << c << " at "
+              << fc.spread << ", " << fc.bend << ", " << fc.hook;
+      }
+  }
+}
+
+TEST(TemplatedKinematics, FingerDerivativesMatchTheJets) {
+  std::mt19937 rng(9);
+  const HandModel& model = HandModel::standard();
+  // In range (both branches of PIP = max(bend - 90, hook)), out of range
+  // (clamps hold: slope 0), and exactly on the kinks (the branch taken).
+  std::uniform_real_distribution<double> wild(-200.0, 300.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    expectFingerDerivativesMatchJets(model, testing::randomControls(model, rng).fingers[0]);
+    expectFingerDerivativesMatchJets(model, {wild(rng), wild(rng), wild(rng)});
+  }
+  for (const FingerControls& kink :
+       {FingerControls{0.0, 90.0, 0.0}, FingerControls{-25.0, 150.0, 60.0},
+        FingerControls{30.0, 210.0, 120.0}, FingerControls{0.0, -15.0, 0.0}})
+    expectFingerDerivativesMatchJets(model, kink);
 }
 
 }  // namespace
