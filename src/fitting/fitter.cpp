@@ -707,6 +707,7 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
       for (int k = 0; k < chainSize(chain); ++k)
         x.chain(chain)[k] = chainControlRange(limits, chain, k).clamp(x.chain(chain)[k]);
     x.s[0] = std::clamp(x.s[0], s_min, s_max);
+    std::fill(std::begin(x.w), std::end(x.w), 0.0);  // the orientation is q
     const double norm =
         std::sqrt(x.q[0] * x.q[0] + x.q[1] * x.q[1] + x.q[2] * x.q[2] + x.q[3] * x.q[3]);
     for (double& v : x.q) v /= norm;
@@ -834,16 +835,18 @@ bool runSolver(const HandModel& model, const FitOptions& options, const Frame& f
   // what sequences fit (docs/fitting.md, "Solver").
   so.trust_region_strategy_type = ceres::DOGLEG;
   // The trust region in the parameters' own units, not Jacobi-scaled: the
-  // first step moves the 16 controls by at most 30 degrees together (the
-  // norm of their change) and the wrist by at most 30 mm; the rotation
-  // (radians) and the scale (a ratio near 1) are in effect free. Scaled, the
-  // radius had to stay small (10) for the few fits a long first step sends
-  // to another minimum, and that also held back the rotation, so most
-  // frames spent two steps growing the region; this is 10% faster per frame
-  // (docs/fitting.md, "Solver": where 20 and 40 fail).
+  // first step's norm, over entries in degrees (controls), mm (translation),
+  // radians (rotation) and a ratio (scale), is at most 30. In effect the
+  // controls move by at most 30 degrees together and the wrist by 30 mm,
+  // while the rotation and the scale, small numbers in these units, are
+  // hardly held back. Scaled, the radius had to stay small (10) for the few
+  // fits that a long first step sends to another minimum, and that also held
+  // back the rotation, so most frames spent two steps growing the region;
+  // this is 10% faster per frame. docs/fitting.md ("Solver") says what 20
+  // and 40 do instead.
   so.jacobi_scaling = false;
   so.initial_trust_region_radius = 30.0;
-  // 24 parameters: the dense normal equations are the cheapest exact solve.
+  // 23 parameters: the dense normal equations are the cheapest exact solve.
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   // With bounds, Ceres by default line-searches along the projected step,
   // evaluating the Jacobian several times per iteration (3x the fit's cost

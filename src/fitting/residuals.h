@@ -294,10 +294,10 @@ class ChainCost : public ceres::SizedCostFunction<9, 3, 3, 1, ChainResidual<kThu
     ChainLandmarks<double> chain;
     std::array<Eigen::Matrix<double, 3, kN>, 4> d_chain;
     if constexpr (kThumb) {
-      using J4 = ceres::Jet<double, kN>;
-      std::array<J4, static_cast<std::size_t>(kN)> controls;
-      for (int i = 0; i < kN; ++i) controls[static_cast<std::size_t>(i)] = J4(params[3][i], i);
-      ChainLandmarks<J4> jets;
+      using JN = ceres::Jet<double, kN>;
+      std::array<JN, static_cast<std::size_t>(kN)> controls;
+      for (int i = 0; i < kN; ++i) controls[static_cast<std::size_t>(i)] = JN(params[3][i], i);
+      ChainLandmarks<JN> jets;
       thumbChainLandmarks(*data_.thumb, *data_.limits, controls.data(), jets);
       for (std::size_t k = 0; k < 4; ++k)
         for (int row = 0; row < 3; ++row) {
