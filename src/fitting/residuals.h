@@ -202,6 +202,59 @@ struct ChainResidual {
 // tests/unit/fitting/jacobian_test.cpp checks these Jacobians against the
 // functors' autodiff ones and against finite differences.
 
+/// fingerChainLandmarks in doubles, with its derivatives:
+/// d[k](:, j) = ∂out[k] / ∂controls_deg[j], mm per degree (d[0] = 0).
+///
+/// The ChainCost of a finger uses this instead of differentiating the whole
+/// chain with 3-wide Jets, whose arithmetic GCC compiles to out-of-line calls
+/// (8% of a fit's time). Only the five angles go through Jets (fingerAngles,
+/// so the correlations and their branches are stated once); the chain is
+/// differentiated in closed form. The bones lie in the bend plane of
+/// Q = R_x(a) R_z(b): bone i is L_i u_i with u_i = R_i e_z,
+/// R_i = Q R_y(β_i), β_1 = mcp, β_2 = β_1 + pip, β_3 = β_2 + dip, and
+/// ∂u_i/∂β_i = R_i e_x. With V_k = out[k] - out[0]:
+///   ∂out[k]/∂a = e_x × V_k,   ∂out[k]/∂b = (R_x(a) e_z) × V_k,
+///   ∂out[k]/∂mcp = Σ_{i<=k} L_i R_i e_x,  ∂out[k]/∂pip = Σ_{2<=i<=k} L_i R_i e_x,
+///   ∂out[k]/∂dip = [k = 3] L_3 R_3 e_x.
+/// templated_kinematics_test checks it against the Jets.
+inline void fingerChainLandmarksWithDerivatives(const FingerGeometry& g, const JointLimits& limits,
+                                                const double* controls_deg,
+                                                ChainLandmarks<double>& out,
+                                                std::array<Mat3, 4>& d) {
+  using J3 = ceres::Jet<double, 3>;
+  const J3 controls[3] = {J3(controls_deg[0], 0), J3(controls_deg[1], 1), J3(controls_deg[2], 2)};
+  const std::array<J3, 5> angles = fingerAngles(g, limits, controls);
+  std::array<double, 5> values, sn, cs;
+  for (std::size_t i = 0; i < 5; ++i) values[i] = angles[i].a;
+  sinCos(values, sn, cs);
+  fingerChainFromAngles(g, sn, cs, out);
+
+  // R_i e_x for the three bones: R_1 = Q R_y(mcp), then R_y(pip), R_y(dip).
+  Mat3 r = detail::rotationXZY(sn[0], cs[0], sn[1], cs[1], sn[2], cs[2]);
+  std::array<Vec3, 3> across;
+  across[0] = r.col(0);
+  detail::postRotateY(r, sn[3], cs[3]);
+  across[1] = r.col(0);
+  detail::postRotateY(r, sn[4], cs[4]);
+  across[2] = r.col(0);
+
+  const Vec3 z_after_x(0.0, -sn[0], cs[0]);  // R_x(a) e_z
+  const std::array<double, 3> lengths = {g.proximal_length, g.middle_length, g.distal_length};
+  // The angles' slopes, radians per degree of each control (rows: controls).
+  auto slope = [&](std::size_t angle) -> Eigen::RowVector3d { return angles[angle].v.transpose(); };
+  d[0].setZero();
+  Vec3 d_mcp = Vec3::Zero(), d_pip = Vec3::Zero();
+  for (std::size_t k = 1; k <= 3; ++k) {
+    const Vec3 v = out[k] - out[0];
+    const Vec3 bone_across = lengths[k - 1] * across[k - 1];
+    d_mcp += bone_across;
+    if (k >= 2) d_pip += bone_across;
+    d[k] = Vec3::UnitX().cross(v) * slope(0) + z_after_x.cross(v) * slope(1) + d_mcp * slope(2) +
+           d_pip * slope(3);
+    if (k == 3) d[k] += bone_across * slope(4);
+  }
+}
+
 /// Applies weight and Huber factor to e and, if `jac` is given, to its
 /// Jacobian (3 × cols, row-major, `cols` columns) in place.
 inline void robustifyWithJacobian(Vec3& e, double* jac, int cols, double sqrt_weight,

@@ -125,11 +125,13 @@ void postRotateY(Mat3T<T>& r, const T& s, const T& c) {
 
 }  // namespace detail
 
-/// One finger's landmarks (MCP, PIP, DIP, tip) in the palm frame of a right
-/// hand, mm. `controls_deg` = {spread, bend, hook}, degrees.
+/// A finger's five chain angles (radians) from its controls (degrees):
+/// a = radiation + spread and b = convergence twist + spread-tied twist (the
+/// bend plane's orientation, R_x(a) R_z(b)), then the MCP, PIP and DIP
+/// flexions. These are controls.cpp fingerJoints()'s correlations.
 template <class T>
-void fingerChainLandmarks(const FingerGeometry& g, const JointLimits& limits, const T* controls_deg,
-                          ChainLandmarks<T>& out) {
+std::array<T, 5> fingerAngles(const FingerGeometry& g, const JointLimits& limits,
+                              const T* controls_deg) {
   const T spread =
       detail::clampT(controls_deg[0], limits.finger_mcp_spread.min, limits.finger_mcp_spread.max);
   const T bend = detail::clampT(controls_deg[1], limits.finger_mcp_bend.min,
@@ -146,12 +148,15 @@ void fingerChainLandmarks(const FingerGeometry& g, const JointLimits& limits, co
       detail::clampT(T(bend - limits.finger_mcp_bend.max), 0.0, limits.finger_pip.max);
   const T pip = detail::maxT(pip_from_bend, hook);
   const T dip = detail::clampT(T(hook * (2.0 / 3.0)), limits.finger_dip.min, limits.finger_dip.max);
+  return {T(g.radiation) + spread * kDegToRad, T(g.convergence_twist) + twist * kDegToRad,
+          mcp_bend * kDegToRad, T(pip * kDegToRad), T(dip * kDegToRad)};
+}
 
-  std::array<T, 5> s, c;
-  detail::sinCosAll(std::array<T, 5>{T(g.radiation) + spread * kDegToRad,
-                                     T(g.convergence_twist) + twist * kDegToRad,
-                                     mcp_bend * kDegToRad, T(pip * kDegToRad), T(dip * kDegToRad)},
-                    s, c);
+/// One finger's landmarks (MCP, PIP, DIP, tip) in the palm frame of a right
+/// hand, mm, from its fingerAngles(), with their sines and cosines.
+template <class T>
+void fingerChainFromAngles(const FingerGeometry& g, const std::array<T, 5>& s,
+                           const std::array<T, 5>& c, ChainLandmarks<T>& out) {
   Mat3T<T> r = detail::rotationXZY(s[0], c[0], s[1], c[1], s[2], c[2]);
   out[0] = g.mcp_position.cast<T>();
   out[1] = out[0] + T(g.proximal_length) * r.col(2);
@@ -161,86 +166,14 @@ void fingerChainLandmarks(const FingerGeometry& g, const JointLimits& limits, co
   out[3] = out[2] + T(g.distal_length) * r.col(2);
 }
 
-/// fingerChainLandmarks in doubles, with its derivatives written out:
-/// d[k](:, j) = ∂out[k] / ∂controls_deg[j], mm per degree (d[0] = 0).
-///
-/// The fitter's Jacobians use this instead of 3-wide Jets, whose arithmetic
-/// GCC leaves as out-of-line calls (8% of a fit's time). The bones lie in
-/// the bend plane of Q = R_x(a) R_z(b): bone i is L_i u_i with u_i = R_i e_z,
-/// R_i = Q R_y(β_i), β_1 = mcp, β_2 = β_1 + pip, β_3 = β_2 + dip, and
-/// ∂u_i/∂β_i = R_i e_x. With V_k = out[k] - out[0]:
-///   ∂out[k]/∂a = e_x × V_k,   ∂out[k]/∂b = (R_x(a) e_z) × V_k,
-///   ∂out[k]/∂mcp = Σ_{i<=k} L_i R_i e_x,  ∂out[k]/∂pip = Σ_{2<=i<=k} L_i R_i e_x,
-///   ∂out[k]/∂dip = [k = 3] L_3 R_3 e_x,
-/// and the correlations' slopes are those of the branches fingerChainLandmarks
-/// takes (a clamp that holds a value has slope 0). templated_kinematics_test
-/// checks it against the Jets.
-inline void fingerChainLandmarksWithDerivatives(const FingerGeometry& g, const JointLimits& limits,
-                                                const double* controls_deg,
-                                                ChainLandmarks<double>& out,
-                                                std::array<Mat3, 4>& d) {
-  // clampT with its slope: 1 inside [lo, hi] (ends included), else 0.
-  auto clamp = [](double v, double lo, double hi, double& slope) {
-    slope = v < lo || v > hi ? 0.0 : 1.0;
-    return detail::clampT(v, lo, hi);
-  };
-  double d_spread, d_bend, d_hook;
-  const double spread =
-      clamp(controls_deg[0], limits.finger_mcp_spread.min, limits.finger_mcp_spread.max, d_spread);
-  const double bend = clamp(controls_deg[1], limits.finger_mcp_bend.min,
-                            limits.finger_mcp_bend.max + limits.finger_pip.max, d_bend);
-  const double hook = clamp(controls_deg[2], 0.0, limits.finger_pip.max, d_hook);
-  const double per_degree = spread >= 0.0
-                                ? limits.finger_spread_twist_max / limits.finger_mcp_spread.max
-                                : limits.finger_spread_twist_max / -limits.finger_mcp_spread.min;
-  const double twist = spread * per_degree;
-  double d_mcp, d_pip_from_bend, d_dip;
-  const double mcp = clamp(bend, limits.finger_mcp_bend.min, limits.finger_mcp_bend.max, d_mcp);
-  const double pip_from_bend =
-      clamp(bend - limits.finger_mcp_bend.max, 0.0, limits.finger_pip.max, d_pip_from_bend);
-  const bool pip_from_hook = pip_from_bend < hook;  // maxT's branch
-  const double pip = pip_from_hook ? hook : pip_from_bend;
-  const double dip = clamp(hook * (2.0 / 3.0), limits.finger_dip.min, limits.finger_dip.max, d_dip);
-
-  const double a = g.radiation + spread * kDegToRad;
-  std::array<double, 5> sn, cs;
-  detail::sinCosAll(std::array<double, 5>{a, g.convergence_twist + twist * kDegToRad,
-                                          mcp * kDegToRad, pip * kDegToRad, dip * kDegToRad},
-                    sn, cs);
-  Mat3 r = detail::rotationXZY(sn[0], cs[0], sn[1], cs[1], sn[2], cs[2]);
-  std::array<Vec3, 3> across;  // R_i e_x
-  out[0] = g.mcp_position;
-  out[1] = out[0] + g.proximal_length * r.col(2);
-  across[0] = r.col(0);
-  detail::postRotateY(r, sn[3], cs[3]);
-  out[2] = out[1] + g.middle_length * r.col(2);
-  across[1] = r.col(0);
-  detail::postRotateY(r, sn[4], cs[4]);
-  out[3] = out[2] + g.distal_length * r.col(2);
-  across[2] = r.col(0);
-
-  // Slopes of the angles (radians per degree of each control).
-  const double da_dspread = kDegToRad * d_spread;
-  const double db_dspread = kDegToRad * per_degree * d_spread;
-  const double dmcp_dbend = kDegToRad * d_mcp * d_bend;
-  const double dpip_dbend = pip_from_hook ? 0.0 : kDegToRad * d_pip_from_bend * d_bend;
-  const double dpip_dhook = pip_from_hook ? kDegToRad * d_hook : 0.0;
-  const double ddip_dhook = kDegToRad * (2.0 / 3.0) * d_dip * d_hook;
-  const Vec3 x_axis = Vec3::UnitX();
-  const Vec3 z_after_x(0.0, -std::sin(a), std::cos(a));  // R_x(a) e_z
-  const std::array<double, 3> lengths = {g.proximal_length, g.middle_length, g.distal_length};
-  d[0].setZero();
-  Vec3 d_mcp_sum = Vec3::Zero(), d_pip_sum = Vec3::Zero();
-  for (std::size_t k = 1; k <= 3; ++k) {
-    const Vec3 v = out[k] - out[0];
-    const Vec3 bone_across = lengths[k - 1] * across[k - 1];
-    d_mcp_sum += bone_across;
-    if (k >= 2) d_pip_sum += bone_across;
-    const Vec3 d_dip_k = k == 3 ? bone_across : Vec3::Zero();
-    d[k].col(0) = x_axis.cross(v) * da_dspread + z_after_x.cross(v) * db_dspread;
-    d[k].col(1) = d_mcp_sum * dmcp_dbend + d_pip_sum * dpip_dbend;
-    d[k].col(2) = d_pip_sum * dpip_dhook + d_dip_k * ddip_dhook;
-  }
+/// One finger's landmarks (MCP, PIP, DIP, tip) in the palm frame of a right
+/// hand, mm. `controls_deg` = {spread, bend, hook}, degrees.
+template <class T>
+void fingerChainLandmarks(const FingerGeometry& g, const JointLimits& limits, const T* controls_deg,
+                          ChainLandmarks<T>& out) {
+  std::array<T, 5> s, c;
+  detail::sinCosAll(fingerAngles(g, limits, controls_deg), s, c);
+  fingerChainFromAngles(g, s, c, out);
 }
 
 /// The thumb's landmarks (CMC, MCP, IP, tip) in the palm frame of a right

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "residuals.h"
 #include "support/tolerances.h"
 #include "synthetic.h"
 #include <ceres/jet.h>
@@ -71,7 +72,8 @@ TEST(TemplatedKinematics, MatchesAtTheCorrelationKinks) {
   expectChainsMatchFk(model, c);
 }
 
-// The written-out finger derivatives are the Jets' to rounding.
+// The finger derivatives in closed form (residuals.h) are the Jets' to
+// rounding.
 constexpr double kDerivativeVsJetsMmPerDeg = 1e-12;
 constexpr double kPositionVsTemplatedMm = 1e-12;
 
