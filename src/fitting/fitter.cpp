@@ -895,7 +895,7 @@ HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, F
   // restarted on the bend's side with the same PIP (bend = 90 + hook, hook 0),
   // from where the solver moves PIP and DIP independently.
   if (summary.IsSolutionUsable()) {
-    const Mat3 r = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).normalized().toRotationMatrix();
+    const Mat3 r = rotationOf(st);
     const HandshapeControls read =
         readControls(model_, spread_axes_, f, r, Vec3(st.t[0], st.t[1], st.t[2]), st.s[0]);
     State alt = st;
@@ -955,8 +955,7 @@ HandFit Fitter::solve(const ObservedLandmarks& observed, const HandFit& start, F
   }
   if (report.usable()) {
     fit.controls = controlsFrom(st);
-    const Quat q = Quat(st.q[0], st.q[1], st.q[2], st.q[3]).normalized();
-    const Mat3 r = q.toRotationMatrix();
+    const Mat3 r = rotationOf(st);
     const Vec3 t(st.t[0], st.t[1], st.t[2]);
     fit.root = {left ? mirrorRotation(r) : r, left ? mirrorX(t) : t};
     fit.scale = st.s[0];

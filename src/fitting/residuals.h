@@ -227,16 +227,8 @@ inline void fingerChainLandmarksWithDerivatives(const FingerGeometry& g, const J
   std::array<double, 5> values, sn, cs;
   for (std::size_t i = 0; i < 5; ++i) values[i] = angles[i].a;
   sinCos(values, sn, cs);
-  fingerChainFromAngles(g, sn, cs, out);
-
-  // R_i e_x for the three bones: R_1 = Q R_y(mcp), then R_y(pip), R_y(dip).
-  Mat3 r = detail::rotationXZY(sn[0], cs[0], sn[1], cs[1], sn[2], cs[2]);
-  std::array<Vec3, 3> across;
-  across[0] = r.col(0);
-  detail::postRotateY(r, sn[3], cs[3]);
-  across[1] = r.col(0);
-  detail::postRotateY(r, sn[4], cs[4]);
-  across[2] = r.col(0);
+  std::array<Vec3, 3> across;  // R_i e_x
+  fingerChainFromAngles(g, sn, cs, out, &across);
 
   const Vec3 z_after_x(0.0, -sn[0], cs[0]);  // R_x(a) e_z
   const std::array<double, 3> lengths = {g.proximal_length, g.middle_length, g.distal_length};

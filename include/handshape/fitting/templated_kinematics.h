@@ -153,17 +153,23 @@ std::array<T, 5> fingerAngles(const FingerGeometry& g, const JointLimits& limits
 }
 
 /// One finger's landmarks (MCP, PIP, DIP, tip) in the palm frame of a right
-/// hand, mm, from its fingerAngles(), with their sines and cosines.
+/// hand, mm, from its fingerAngles(), with their sines and cosines. With
+/// `across`, also each bone's frame x axis R_i e_x (bone i points along
+/// R_i e_z), which the fitter's closed-form derivatives need.
 template <class T>
 void fingerChainFromAngles(const FingerGeometry& g, const std::array<T, 5>& s,
-                           const std::array<T, 5>& c, ChainLandmarks<T>& out) {
+                           const std::array<T, 5>& c, ChainLandmarks<T>& out,
+                           std::array<Vec3T<T>, 3>* across = nullptr) {
   Mat3T<T> r = detail::rotationXZY(s[0], c[0], s[1], c[1], s[2], c[2]);
   out[0] = g.mcp_position.cast<T>();
   out[1] = out[0] + T(g.proximal_length) * r.col(2);
+  if (across != nullptr) (*across)[0] = r.col(0);
   detail::postRotateY(r, s[3], c[3]);
   out[2] = out[1] + T(g.middle_length) * r.col(2);
+  if (across != nullptr) (*across)[1] = r.col(0);
   detail::postRotateY(r, s[4], c[4]);
   out[3] = out[2] + T(g.distal_length) * r.col(2);
+  if (across != nullptr) (*across)[2] = r.col(0);
 }
 
 /// One finger's landmarks (MCP, PIP, DIP, tip) in the palm frame of a right
