@@ -1,5 +1,6 @@
 #include "studio_commands.h"
 
+#include "handshape/animation/fingerspelling.h"
 #include "handshape/formats/gltf.h"
 #include "handshape/lexicon/lexicon.h"
 #include "handshape/library/collision.h"
@@ -55,6 +56,35 @@ StudioHooks libraryHooks() {
     hooks.library.push_back({e.id, e.displayName(), e.description, e.handshape});
   hooks.library_metric = [](const HandshapeControls& a, const HandshapeControls& b) {
     return handshapeDistance(HandModel::standard(), a, b).mean_mm;
+  };
+  // The Spell box: the CLI's `spell` (animation/fingerspelling.h), its
+  // sequence sampled at 60 frames/s; the page poses each frame itself.
+  hooks.spell = [&library](const SpellRequest& r) -> Result<nlohmann::json> {
+    constexpr double kFps = 60;
+    const HandModel& model = HandModel::standard();
+    SpellSettings settings;
+    settings.letters_per_second = r.letters_per_second;
+    settings.side = r.side;
+    Result<Fingerspelling> spelled = spell(model, library, r.text, settings);
+    if (!spelled) return Error{spelled.error()};
+    const HandshapeSequence& sequence = spelled.value().sequence;
+    nlohmann::json letters = nlohmann::json::array();
+    for (const SpelledLetter& l : spelled.value().letters)
+      letters.push_back({{"character", std::string(1, l.character)},
+                         {"entry", l.entry->id},
+                         {"hold_start", l.hold_start},
+                         {"hold_end", l.hold_end}});
+    nlohmann::json frames = nlohmann::json::array();
+    for (double t : animationTimes(sequence, kFps)) {
+      const HandshapeControls c = sampleControls(model, sequence, t);
+      nlohmann::json row = nlohmann::json::array();
+      for (int i = 0; i < kControlCount; ++i) row.push_back(get(c, static_cast<Control>(i)));
+      frames.push_back(std::move(row));
+    }
+    return nlohmann::json{{"fps", kFps},
+                          {"duration_s", sequence.keys.back().time},
+                          {"letters", std::move(letters)},
+                          {"frames", std::move(frames)}};
   };
   hooks.collisions = [](const HandshapeControls& c) {
     const double tolerance = ContactSettings{}.touch_tolerance_mm;

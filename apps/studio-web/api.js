@@ -34,5 +34,7 @@ export const api = {
   restore: (id, n, transcriber) => call('POST', `/api/signs/${id}/revisions/${n}/restore`, { transcriber }),
   importLexicon: (text, format) =>
     call('POST', `/api/import?format=${format}`, text, format === 'csv' ? 'text/csv' : 'application/json'),
+  spell: (text, lettersPerSecond, hand) =>
+    call('POST', '/api/spell', { text, letters_per_second: lettersPerSecond, hand }),
   nearSigns: (shape, limit = 10) => call('POST', '/api/search/handshape', { handshape: shape, limit }),
 };

@@ -3,6 +3,7 @@
 // save it to the lexicon, find it again, and restore older revisions.
 import { api } from '/api.js';
 import { loadModel } from '/model.js';
+import { FAN, PRESET_SOURCES, SAME_DEG, START_SHAPE, presetsFrom } from '/presets.js';
 import { HandView } from '/view.js';
 
 const $ = id => document.getElementById(id);
@@ -27,28 +28,11 @@ const DIGITS = [
   { key: 'ring', label: 'Ring', controls: FINGER_CONTROLS },
   { key: 'pinky', label: 'Pinky', controls: FINGER_CONTROLS },
 ];
-// One-click moves (docs/studio.md, "Presets"): a finger straight, curved or
-// closed (its Fold and Curl the tip; Sideways stays), the thumb across the
-// palm, beside the hand or out. The values are the library's own
-// (data/handshapes/alphabet.json and numbers.json): straight as in B, curved
-// as in C, closed as in A and S; the thumb as in B (across), open B
-// (beside) and 5 (out).
-const FINGER_PRESETS = { straight: { bend: 0, hook: 0 }, curved: { bend: 10, hook: 50 }, closed: { bend: 90, hook: 100 } };
-const THUMB_PRESETS = {
-  across: { spread: 41.1, bend: 105, mcp: 55, ip: 41.3 },
-  beside: { spread: 23.9, bend: 9.9, mcp: 0, ip: 10 },
-  out: { spread: 85, bend: 0, mcp: 0, ip: 0 },
-};
 // The model's name of each control (docs/model.md), shown beside the words.
 const MODEL_NAMES = { spread: 'Spread', bend: 'Bend', hook: 'Hook', mcp: 'MCP', ip: 'IP' };
 // Where a finger's Bend moves from the knuckle to the middle joint, degrees
 // (docs/model.md: MCP = clamp(bend, −15, 90), PIP = bend − 90).
 const BEND_PHASE = 90;
-// The library handshape the page starts on and Reset returns to.
-const START_SHAPE = 'open_b';
-// "Spread all": the fingers fanned out from the middle finger, degrees
-// (+ toward the pinky side, docs/model.md, "Controls and correlations"), within every range.
-const FAN = { index: -20, middle: 0, ring: 15, pinky: 25 };
 
 function setStatus(text, error = false) {
   const s = $('status');
@@ -73,6 +57,8 @@ class Studio {
     this.undoStack = [];
     this.redoStack = [];
     this.openSign = null;  // {id, revision, gloss}
+    this.compare = null;  // {name, values}: the hand drawn over this one (Compare)
+    this.spelling = null;  // the Spell box's word: POST /api/spell's answer, frame, playing
     this.library = [];
     this.lastPose = null;
     this.feedbackTimer = 0;
@@ -88,18 +74,21 @@ class Studio {
       const fs = document.createElement('fieldset');
       fs.className = 'digit';
       fs.innerHTML = `<legend><span>${d.label}</span></legend>`;
-      const presets = d.key === 'thumb' ? THUMB_PRESETS : FINGER_PRESETS;
+      // One-click moves (presets.js): their values come with the library,
+      // so the buttons wait for it (setPresets).
+      const kind = d.key === 'thumb' ? 'thumb' : 'finger';
       const bar = document.createElement('div');
       bar.className = 'presets';
       bar.setAttribute('role', 'group');
       bar.setAttribute('aria-label', `${d.label} in one step`);
-      for (const [preset, values] of Object.entries(presets)) {
+      for (const preset of Object.keys(PRESET_SOURCES[kind])) {
         const b = document.createElement('button');
         b.type = 'button';
         b.dataset.preset = `${d.key}.${preset}`;
         b.textContent = preset;
-        b.title = `${d.label} ${preset}: ` + Object.entries(values).map(([k, v]) => `${MODEL_NAMES[k]} ${v}°`).join(', ');
+        b.disabled = true;
         b.onclick = () => {
+          const values = this.presets[kind][preset];
           const next = this.values.slice();
           for (const [k, v] of Object.entries(values)) next[this.index[`${d.key}.${k}`]] = v;
           this.apply(next, `${d.label} ${preset}`);
@@ -196,6 +185,19 @@ class Studio {
     $('find-by-shape').onclick = () => { this.lastSearch = 'shape'; this.searchShape(); };
     $('include-library').addEventListener('change', () => (this.lastSearch === 'shape' ? this.searchShape() : this.searchGloss()));
     $('import-file').addEventListener('change', () => this.importFile());
+    $('compare-with').addEventListener('change', () => {
+      const e = this.library.find(x => x.id === $('compare-with').value);
+      if (e) this.startCompare(e.display, e.handshape);
+      else this.stopCompare();
+    });
+    $('compare-stop').onclick = () => this.stopCompare();
+    $('spell-form').addEventListener('submit', e => { e.preventDefault(); this.playSpelling(); });
+    $('spell-scrub').addEventListener('input', () => {
+      if (!this.spelling) return;
+      this.pauseSpelling();
+      this.showSpellFrame(Number($('spell-scrub').value));
+    });
+    $('spell-edit').onclick = () => this.editSpellFrame();
     $('transcriber').value = localStorage.getItem('handshape.transcriber') || '';
     $('transcriber').addEventListener('change', () => localStorage.setItem('handshape.transcriber', $('transcriber').value));
   }
@@ -242,12 +244,15 @@ class Studio {
   }
 
   // Poses with the wasm model and updates everything that follows at once.
+  // The editor's hand replaces a spelled frame on screen.
   update() {
+    if (this.spelling) this.pauseSpelling();
     const pose = this.model.pose(this.values, this.left);
     this.lastPose = pose;
     this.view.setPose(pose.bodies, this.left);
     this.syncInputs(pose.clamps);
     this.renderClamps(pose.clamps);
+    this.renderCompare();  // after: it poses the compared hand into the same buffers
     this.updateButtons();
     clearTimeout(this.feedbackTimer);
     this.feedbackTimer = setTimeout(() => this.fetchFeedback(), 120);
@@ -312,6 +317,164 @@ class Studio {
     }
   }
 
+  // The one-click moves' values, from the library's entries (presets.js).
+  setPresets(entries) {
+    this.presets = presetsFrom(entries);
+    for (const b of document.querySelectorAll('[data-preset]')) {
+      const [digit, preset] = b.dataset.preset.split('.');
+      const kind = digit === 'thumb' ? 'thumb' : 'finger';
+      const values = this.presets[kind][preset];
+      const label = DIGITS.find(x => x.key === digit).label;
+      b.disabled = !values;
+      b.title = values
+        ? `${label} ${preset}, as in ${signerName(PRESET_SOURCES[kind][preset])}: ` +
+          Object.entries(values).map(([k, v]) => `${MODEL_NAMES[k]} ${v}°`).join(', ')
+        : `${label} ${preset}: not in this build's library`;
+    }
+  }
+
+  // ---- compare ----
+  // The hand on screen beside another (docs/studio.md, "Compare"): a library
+  // entry or a saved revision, drawn translucent over this one in the same
+  // hand, with every control that differs listed and taken over in one click
+  // (an edit like any other: Undo takes it back).
+  startCompare(name, handshape) {
+    this.compare = { name, values: this.valuesOf(handshape) };
+    this.renderCompare();
+    setStatus(`Comparing with ${name}`);
+  }
+  stopCompare() {
+    this.compare = null;
+    $('compare-with').value = '';
+    this.renderCompare();
+  }
+  renderCompare() {
+    const list = $('compare-list'), summary = $('compare-summary');
+    list.innerHTML = '';
+    $('compare-stop').hidden = !this.compare;
+    if (!this.compare) {
+      summary.textContent = 'Pick a handshape here, or Compare in the history, to see it over this hand.';
+      this.view.setGhost(null, this.left);
+      return;
+    }
+    const { name, values } = this.compare;
+    this.view.setGhost(this.model.pose(values, this.left).bodies, this.left);
+    const differing = this.controls.map((c, i) => i).filter(i => Math.abs(this.values[i] - values[i]) >= SAME_DEG);
+    summary.textContent = differing.length
+      ? `${name} is drawn in blue over this hand; ${differing.length} control${differing.length > 1 ? 's differ' : ' differs'}:`
+      : `Every control is as in ${name}.`;
+    const take = (next, message) => this.apply(next, message);
+    for (const i of differing) {
+      const label = controlLabel(this.controls[i].name);
+      const li = document.createElement('li');
+      li.dataset.compare = this.controls[i].name;
+      li.innerHTML = `<span>${escapeHtml(label)} <span class="meta">${fmt(this.values[i])}° here, ` +
+        `${fmt(values[i])}° in ${escapeHtml(name)}</span></span>`;
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.textContent = 'Take';
+      b.title = `Set ${label} to ${fmt(values[i])}°, as in ${name}`;
+      b.onclick = () => { const next = this.values.slice(); next[i] = values[i]; take(next, `${label} as in ${name}`); };
+      li.appendChild(b);
+      list.appendChild(li);
+    }
+    if (differing.length > 1) {
+      const li = document.createElement('li');
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.id = 'compare-take-all';
+      b.textContent = `Take all from ${name}`;
+      b.onclick = () => take(values, `Every control as in ${name}`);
+      li.appendChild(b);
+      list.appendChild(li);
+    }
+  }
+  fillCompareChoices() {
+    const select = $('compare-with');
+    select.length = 1;  // keep the prompt
+    for (const e of this.library.slice().sort((a, b) => a.group - b.group || a.key.localeCompare(b.key, 'en', { numeric: true }))) {
+      const o = document.createElement('option');
+      o.value = e.id;
+      o.textContent = e.display;
+      select.appendChild(o);
+    }
+  }
+
+  // ---- spell ----
+  // The Spell box (docs/studio.md, "Spell"): the server spells the text with
+  // the CLI's planner (POST /api/spell, animation/fingerspelling.h) and sends
+  // every frame's controls at its fps; the page poses each frame with its own
+  // model, in the editor's hand, without changing the editor's controls until
+  // Edit this frame takes one over.
+  async playSpelling() {
+    if (this.spelling?.playing) { this.pauseSpelling(); return; }
+    const text = $('spell-text').value.trim();
+    if (!text) { setStatus('Type a word to spell', true); $('spell-text').focus(); return; }
+    const rate = Number($('spell-rate').value);
+    const key = JSON.stringify([text, rate, this.left]);
+    if (!this.spelling || this.spelling.key !== key) {
+      let r;
+      try {
+        r = await api.spell(text, rate, this.left ? 'left' : 'right');
+      } catch (e) { setStatus(`Cannot spell: ${e.message}`, true); return; }
+      this.spelling = { key, text, ...r, frame: 0, playing: false };
+      const scrub = $('spell-scrub');
+      scrub.max = String(r.frames.length - 1);
+      scrub.disabled = false;
+      $('spell-edit').disabled = false;
+      $('spell-letters').innerHTML = r.letters.map((l, i) => `<span data-letter="${i}">${escapeHtml(l.character)}</span>`).join('');
+    }
+    const s = this.spelling;
+    if (s.frame >= s.frames.length - 1) s.frame = 0;
+    s.playing = true;
+    $('spell-play').textContent = 'Pause';
+    setStatus(`Spelling ${s.text} at ${fmt(rate)} letters/s`);
+    let first = s.frame, t0 = performance.now();
+    const tick = now => {
+      if (this.spelling !== s || !s.playing) return;
+      let f = first + Math.floor(((now - t0) / 1000) * s.fps);
+      if (f >= s.frames.length) {
+        if (!$('spell-loop').checked) {
+          this.showSpellFrame(s.frames.length - 1);
+          this.pauseSpelling();
+          return;
+        }
+        first = 0;
+        t0 = now;
+        f = 0;
+      }
+      if (f !== s.frame || f === first) this.showSpellFrame(f);
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  }
+  pauseSpelling() {
+    if (!this.spelling?.playing) return;
+    this.spelling.playing = false;
+    $('spell-play').textContent = 'Play';
+  }
+  // Frame f of the spelled word on screen, its letter marked: the letter held
+  // or, between two holds, the one the hand is moving to.
+  showSpellFrame(f) {
+    const s = this.spelling;
+    s.frame = Math.max(0, Math.min(f, s.frames.length - 1));
+    $('spell-scrub').value = String(s.frame);
+    this.view.setPose(this.model.pose(s.frames[s.frame], this.left).bodies, this.left);
+    const t = s.frame / s.fps;
+    let now = s.letters.findIndex(l => t < l.hold_end);
+    if (now < 0) now = s.letters.length - 1;
+    s.letter = now;
+    for (const span of document.querySelectorAll('#spell-letters span'))
+      span.classList.toggle('now', Number(span.dataset.letter) === now);
+  }
+  editSpellFrame() {
+    const s = this.spelling;
+    if (!s) return;
+    this.pauseSpelling();
+    const { frame } = s, letter = s.letters[s.letter];
+    this.apply(s.frames[frame], `Frame ${frame} of ${s.text} (${letter.character}) in the editor`);
+  }
+
   // ---- library ----
   async loadLibrary() {
     const neutral = { id: 'neutral', name: 'Neutral',
@@ -325,6 +488,8 @@ class Studio {
       setStatus(`Library unavailable: ${e.message}`, true);
     }
     this.renderLibrary();
+    this.fillCompareChoices();
+    this.setPresets(this.library);
     // The first hand a signer sees is a valid one. The neutral controls put
     // the thumb at the bottom of its spread range, 10.7 mm inside the index
     // metacarpal, and the feedback would open on "Colliding"; open B (flat
@@ -520,6 +685,12 @@ class Studio {
       view.title = 'Show this revision\'s handshape (nothing is saved)';
       view.onclick = () => this.loadHandshape(r.dominant);
       li.appendChild(view);
+      const compare = document.createElement('button');
+      compare.type = 'button';
+      compare.textContent = 'Compare';
+      compare.title = 'Draw this revision\'s handshape over the hand being edited, with the controls that differ';
+      compare.onclick = () => this.startCompare(`r${r.revision}`, r.dominant);
+      li.appendChild(compare);
       if (r.revision !== revisions.length) {
         const restore = document.createElement('button');
         restore.type = 'button';
@@ -541,6 +712,14 @@ class Studio {
       ul.appendChild(li);
     }
   }
+}
+
+// A control as the page labels it: "Index Fold", "Thumb Across the palm".
+function controlLabel(name) {
+  const [digit, key] = name.split('.');
+  const d = DIGITS.find(x => x.key === digit);
+  const c = d && d.controls.find(x => x[0] === key);
+  return d && c ? `${d.label} ${c[1]}` : name;
 }
 
 // How many signs a gloss search and "With this handshape" list.

@@ -100,6 +100,44 @@ export class HandView {
     }
   }
 
+  /// Draws a second hand, translucent, over the one being edited (Compare,
+  /// docs/studio.md): the capsule stand-in of the bodies (model output as for
+  /// setPose), in a colour apart from the skin, so that where the two hands
+  /// differ shows at a glance. Null clears it.
+  setGhost(bodies, left) {
+    if (!bodies && !this.ghost) return;
+    if (!this.ghost) {
+      const material = new THREE.MeshStandardMaterial({ color: 0x2f6fd0, roughness: 0.5, transparent: true,
+                                                         opacity: 0.38, depthWrite: false });
+      this.ghost = this.bodies.map(({ mesh }) => {
+        const group = new THREE.Group();
+        group.matrixAutoUpdate = false;
+        const m = new THREE.Mesh(mesh.geometry, material);
+        m.name = `ghost ${mesh.name}`;
+        m.renderOrder = 1;  // after the opaque hand, so it blends over it
+        group.add(m);
+        this.scene.add(group);
+        return { group, mesh: m };
+      });
+    }
+    const q = new THREE.Quaternion(), p = new THREE.Vector3(), s = new THREE.Vector3(1, 1, 1);
+    for (let b = 0; b < this.ghost.length; ++b) {
+      const g = this.ghost[b].group;
+      g.visible = !!bodies;
+      if (!bodies) continue;
+      const o = 7 * b;
+      p.set(bodies[o], bodies[o + 1], bodies[o + 2]);
+      q.set(bodies[o + 4], bodies[o + 5], bodies[o + 6], bodies[o + 3]);
+      g.matrix.compose(p, q, s);
+      g.matrixWorldNeedsUpdate = true;
+    }
+    this.ghost[0].mesh.scale.y = left ? -1 : 1;
+    this.requestRender();
+  }
+
+  /// True while a compared hand is drawn.
+  ghostVisible() { return !!this.ghost && this.ghost[0].group.visible; }
+
   /// Loads the skinned hand of one side from `url` (a GLB whose skin joints
   /// are the 16 bodies in model order, bound in the neutral handshape).
   /// Resolves to true once it is shown, false if it could not be loaded (the

@@ -660,6 +660,31 @@ struct StudioServer::Impl {
       out["collisions"] = hooks.collisions ? hooks.collisions(h.controls) : json(nullptr);
       sendJson(res, 200, out);
     });
+    route("POST", "/api/spell", [this](const httplib::Request& req, auto& res, auto&) {
+      if (!hooks.spell) return sendError(res, 404, "this studio cannot fingerspell (no library)");
+      const json body = parseBody(req, settings.max_json_bytes);
+      if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+      rejectUnknown(body, {"text", "letters_per_second", "hand"});
+      SpellRequest spell;
+      spell.text = stringField(body, "text", true);
+      if (spell.text.empty()) throw RequestError{400, "text: empty"};
+      if (spell.text.size() > kMaxStudioSpellCharacters)
+        throw RequestError{400, "text: " + std::to_string(spell.text.size()) +
+                                    " characters; the studio spells at most " +
+                                    std::to_string(kMaxStudioSpellCharacters)};
+      if (const auto it = body.find("letters_per_second"); it != body.end()) {
+        if (!it->is_number() || !(it->get<double>() > 0 && it->get<double>() <= 20))
+          throw RequestError{400, "letters_per_second: expected a number in (0, 20]"};
+        spell.letters_per_second = it->get<double>();
+      }
+      const std::string hand = stringField(body, "hand", false);
+      if (!hand.empty() && hand != "left" && hand != "right")
+        throw RequestError{400, "hand: must be 'right' or 'left', not '" + hand + "'"};
+      spell.side = hand == "left" ? Side::Left : Side::Right;
+      Result<json> out = hooks.spell(spell);
+      if (!out) return sendError(res, 400, out.error());
+      sendJson(res, 200, out.value());
+    });
     route("GET", "/api/library", [this](auto&, auto& res, auto&) {
       json out = json::array();
       for (const LibraryShape& e : hooks.library) out.push_back(libraryJson(e));

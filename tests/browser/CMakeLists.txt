@@ -12,3 +12,12 @@ if(HANDSHAPE_NODE AND TARGET handshape_wasm AND EXISTS ${PROJECT_SOURCE_DIR}/nod
 else()
   message(STATUS "browser tests skipped: need node, emscripten, npm ci (playwright-core) and chromium")
 endif()
+
+# docs/studio.md's "Fewer steps" table is what tests/browser/studio_steps.mjs
+# measures on this build (node and the studio binary; no browser).
+if(HANDSHAPE_NODE AND TARGET handshape_wasm AND EXISTS ${PROJECT_SOURCE_DIR}/node_modules/playwright-core)
+  add_test(NAME docs.studio_steps
+           COMMAND ${HANDSHAPE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/studio_steps.mjs
+                   $<TARGET_FILE:handshape_cli> --check ${PROJECT_SOURCE_DIR}/docs/studio.md)
+  set_tests_properties(docs.studio_steps PROPERTIES LABELS docs TIMEOUT 300)
+endif()

@@ -173,28 +173,37 @@ describe('handshape studio in the browser', () => {
 
   test('one-step presets: a finger closed, curved or straight; the thumb across, beside or out', async () => {
     const page = await openStudio(browser.context, studio.url);
+    // Each preset is the library's own: a finger as the index of A (closed),
+    // C (curved) and B (straight); the thumb as in B (across) and 5 (out).
+    const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
+    const lib = id => entries.find(e => e.id === id).handshape;
+    const tenth = v => Math.round(v * 10) / 10;
     const spread = await controlValue(page, 'index.spread');
     const middle = await controlValue(page, 'middle.bend');
     await page.click('[data-preset="index.closed"]');
-    assert.equal(await controlValue(page, 'index.bend'), 90);
-    assert.equal(await controlValue(page, 'index.hook'), 100);
+    assert.equal(await controlValue(page, 'index.bend'), tenth(lib('a').index.bend));
+    assert.equal(await controlValue(page, 'index.hook'), tenth(lib('a').index.hook));
+    assert.ok(lib('a').index.bend >= 90 && lib('a').index.hook >= 90, 'closed is closed');
     assert.equal(await controlValue(page, 'index.spread'), spread, 'Sideways stays');
     assert.equal(await controlValue(page, 'middle.bend'), middle, 'other fingers stay');
     await page.click('[data-preset="index.curved"]');
-    assert.deepEqual([await controlValue(page, 'index.bend'), await controlValue(page, 'index.hook')], [10, 50]);
+    assert.deepEqual([await controlValue(page, 'index.bend'), await controlValue(page, 'index.hook')],
+                     [tenth(lib('c').index.bend), tenth(lib('c').index.hook)]);
     await page.click('[data-preset="thumb.out"]');
-    assert.equal(await controlValue(page, 'thumb.spread'), 85);
-    assert.equal(await controlValue(page, 'thumb.bend'), 0);
+    assert.equal(await controlValue(page, 'thumb.spread'), tenth(lib('5').thumb.spread));
+    assert.equal(await controlValue(page, 'thumb.bend'), tenth(lib('5').thumb.bend));
     await page.click('[data-preset="thumb.across"]');
-    assert.equal(await controlValue(page, 'thumb.bend'), 105);
+    assert.equal(await controlValue(page, 'thumb.bend'), tenth(lib('b').thumb.bend));
+    assert.ok(lib('b').thumb.bend > 90, 'across is in front of the palm');
     // Each is one undo step.
     await page.click('#undo');
-    assert.equal(await controlValue(page, 'thumb.spread'), 85);
+    assert.equal(await controlValue(page, 'thumb.spread'), tenth(lib('5').thumb.spread));
     await page.click('#undo');
     await page.click('#undo');
-    assert.equal(await controlValue(page, 'index.bend'), 90);
+    assert.equal(await controlValue(page, 'index.bend'), tenth(lib('a').index.bend));
     await page.click('[data-preset="index.straight"]');
     assert.deepEqual([await controlValue(page, 'index.bend'), await controlValue(page, 'index.hook')], [0, 0]);
+    assert.match(await page.getAttribute('[data-preset="thumb.beside"]', 'title'), /as in open B/);
     assert.deepEqual(page.errors, []);
     await page.close();
   });
@@ -359,6 +368,129 @@ describe('handshape studio in the browser', () => {
           for (const [k, v] of Object.entries(fields))
             assert.equal(await controlValue(page, `${digit}.${k}`), Math.round(v * 10) / 10, `${e.id} ${digit}.${k}`);
     }
+    await page.close();
+  });
+
+  test('compare: a library entry or a revision drawn over the hand, what differs listed and taken in one click', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    const plain = await shot(page);
+    const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
+    const a = entries.find(e => (e.name || e.id).toLowerCase() === 'a');
+    assert.ok(a, 'the library has A');
+    const valuesOf = h => page.evaluate(h => window.studio.then(s => s.valuesOf(h)), h);
+    const names = await page.evaluate(() => window.studio.then(s => s.controls.map(c => c.name)));
+    const differing = (x, y) => names.filter((n, i) => Math.abs(x[i] - y[i]) >= 0.5);
+    const current = () => page.evaluate(() => window.studio.then(s => s.values.slice()));
+    const listed = () => page.$$eval('#compare-list li[data-compare]', lis => lis.map(l => l.dataset.compare));
+    const ghost = () => page.evaluate(() => window.studio.then(s => s.view.ghostVisible()));
+    const aValues = await valuesOf(a.handshape);
+
+    // Open B against A: A is drawn over the hand, and exactly the controls
+    // that differ are listed.
+    assert.equal(await ghost(), false);
+    await page.selectOption('#compare-with', a.id);
+    assert.equal(await ghost(), true);
+    assert.ok(await differingFraction(page, plain, await shot(page)) > 0.01, 'the compared hand shows');
+    const expected = differing(await current(), aValues);
+    assert.ok(expected.length >= 8, `open B and A differ in ${expected}`);
+    assert.deepEqual(await listed(), expected);
+
+    // One click takes a value over (and is undone like any edit).
+    await page.locator('#compare-list li[data-compare="index.bend"]').getByRole('button', { name: 'Take' }).click();
+    assert.equal(await controlValue(page, 'index.bend'), Math.round(aValues[names.indexOf('index.bend')] * 10) / 10);
+    assert.deepEqual(await listed(), expected.filter(n => n !== 'index.bend'));
+    await page.click('#undo');
+    assert.equal(await controlValue(page, 'index.bend'), 0);
+    assert.deepEqual(await listed(), expected);
+    await page.click('#compare-take-all');
+    assert.deepEqual(await listed(), []);
+    assert.match(await page.textContent('#compare-summary'), /Every control is as in A/);
+    assert.deepEqual(differing(await current(), aValues), []);
+
+    // Stop: the compared hand is gone and the picture is the hand alone.
+    await page.click('#undo');
+    await page.click('#compare-stop');
+    assert.equal(await ghost(), false);
+    assert.ok(await differingFraction(page, plain, await shot(page)) < 0.0005);
+
+    // A saved revision: save A as a sign, change the pinky, compare with r1.
+    await page.selectOption('#compare-with', a.id);
+    await page.click('#compare-take-all');
+    await page.click('#compare-stop');
+    await page.fill('#gloss', 'COMPARE-TEST');
+    await page.click('#save');
+    await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Saved'));
+    await typeControl(page, 'pinky.bend', 0);
+    await page.locator('#history li[data-revision="1"]').getByRole('button', { name: 'Compare' }).click();
+    assert.equal(await ghost(), true);
+    assert.deepEqual(await listed(), ['pinky.bend']);
+    assert.match(await page.textContent('#compare-list'), /Pinky Fold.*0° here.*in r1/);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('spell: a word played on the hand, scrubbed, its letter marked, a frame taken into the editor', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
+    const lib = id => entries.find(e => e.id === id).handshape;
+    const before = await page.evaluate(() => window.studio.then(s => s.values.slice()));
+    const spelling = () => page.evaluate(() => window.studio.then(s => s.spelling &&
+      { frame: s.spelling.frame, frames: s.spelling.frames.length, fps: s.spelling.fps, playing: s.spelling.playing,
+        letters: s.spelling.letters, letter: s.spelling.letter }));
+
+    // A character the library cannot spell is named, and nothing plays.
+    await page.fill('#spell-text', 'a#');
+    await page.click('#spell-play');
+    await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Cannot spell'));
+    assert.match(await page.textContent('#status'), /'#' at position 2/);
+    assert.equal(await spelling(), null);
+
+    // "lab" at 4 letters/s plays to its end and stops there (no loop).
+    await page.fill('#spell-text', 'lab');
+    const plain = await shot(page);
+    await page.click('#spell-play');
+    // (waitForFunction needs a plain value, not the window.studio promise)
+    await page.evaluate(async () => { window.studioNow = await window.studio; });
+    await page.waitForFunction(() => {
+      const sp = window.studioNow.spelling;
+      return sp && !sp.playing && sp.frame === sp.frames.length - 1;
+    }, null, { timeout: 20000 });
+    const s = await spelling();
+    assert.equal(s.fps, 60);
+    assert.deepEqual(s.letters.map(l => l.character), ['l', 'a', 'b']);
+    assert.ok(s.frames > 0.6 * 60, `${s.frames} frames for three letters at 4/s`);
+    assert.equal(await page.textContent('#spell-letters span.now'), 'b');
+    assert.equal(await page.textContent('#spell-play'), 'Play');
+    // The last frame shows B, not the editor's open B: the picture changed,
+    // the editor's controls did not.
+    assert.ok(await differingFraction(page, plain, await shot(page)) > 0.005);
+    assert.deepEqual(await page.evaluate(() => window.studio.then(s => s.values.slice())), before);
+
+    // Scrub to the middle of A's hold: A is marked, and Edit this frame puts
+    // A's hand in the editor (one undo step).
+    const a = s.letters[1];
+    const mid = Math.round(((a.hold_start + a.hold_end) / 2) * s.fps);
+    await page.locator('#spell-scrub').fill(String(mid));
+    assert.equal((await spelling()).frame, mid);
+    assert.equal(await page.textContent('#spell-letters span.now'), 'a');
+    await page.click('#spell-edit');
+    for (const [digit, fields] of Object.entries(lib('a')))
+      if (typeof fields === 'object' && digit !== 'orientation')
+        for (const [k, v] of Object.entries(fields))
+          assert.ok(Math.abs(await controlValue(page, `${digit}.${k}`) - v) <= 0.1, `${digit}.${k}`);
+    await page.click('#undo');
+    assert.deepEqual(await page.evaluate(() => window.studio.then(s => s.values.slice())), before);
+
+    // Loop keeps playing past the end; Pause stops it.
+    await page.check('#spell-loop');
+    await page.click('#spell-play');
+    await page.waitForTimeout(Math.ceil((s.frames / s.fps) * 1000) + 500);
+    assert.equal((await spelling()).playing, true);
+    await page.click('#spell-play');
+    assert.equal((await spelling()).playing, false);
+    // The only error is the browser's note of the refused "a#" (400).
+    assert.deepEqual(page.errors.filter(e => !/status of 400/.test(e)), []);
+    assert.equal(page.errors.length, 1);
     await page.close();
   });
 

@@ -37,6 +37,18 @@ struct LibraryShape {
   Handshape shape;
 };
 
+/// What the page's Spell box asks for (POST /api/spell, docs/studio.md,
+/// "Spell"). Checked by the server before the hook sees it.
+struct SpellRequest {
+  std::string text;                 ///< 1..kMaxStudioSpellCharacters characters
+  double letters_per_second = 4.0;  ///< (0, 20], the CLI's default (docs/animation.md)
+  Side side = Side::Right;
+};
+/// The longest text the Spell box spells: a phrase, not a book (at 4
+/// letters/s and 60 frames/s, 200 letters are 3000 frames, about 0.5 MB of
+/// JSON).
+inline constexpr std::size_t kMaxStudioSpellCharacters = 200;
+
 /// What other modules plug into the studio. Every member is optional.
 struct StudioHooks {
   /// The library handshapes: the picker, "nearest library handshape", seeding.
@@ -52,6 +64,11 @@ struct StudioHooks {
   /// of `side` with the hand mesh bound to the 16 bodies (formats/gltf.h).
   /// Unset or an error: the page draws the bodies as capsules.
   std::function<Result<std::string>(Side side)> hand_glb{};
+  /// Fingerspells a text for the page: {"fps", "duration_s", "letters":
+  /// [{"character", "entry", "hold_start", "hold_end"}], "frames": [[16
+  /// controls in Control order, degrees], ...]}. An error (an unknown
+  /// character) is the request's fault: 400 with its message. Unset: 404.
+  std::function<Result<nlohmann::json>(const SpellRequest&)> spell{};
 };
 
 struct StudioSettings {

@@ -228,6 +228,44 @@ TEST_F(StudioApi, WithoutAHandMeshTheGlbIsNotFound) {
   expectError(send("GET", "/api/hand.glb"), 404, "no hand mesh");
 }
 
+TEST_F(StudioApi, SpellRequestsAreCheckedThenHandedToTheHook) {
+  expectError(post("/api/spell", {{"text", "ab"}}), 404, "cannot fingerspell");
+  StudioHooks hooks;
+  std::vector<SpellRequest> asked;
+  hooks.spell = [&asked](const SpellRequest& r) -> Result<json> {
+    asked.push_back(r);
+    if (r.text.find('#') != std::string::npos) return Error{"unknown character '#'"};
+    return json{{"fps", 60}, {"frames", json::array()}};
+  };
+  startServer(std::move(hooks));
+  Reply ok = post("/api/spell", {{"text", "hello"}, {"letters_per_second", 2.5}, {"hand", "left"}});
+  EXPECT_EQ(ok.status, 200) << ok.text;
+  EXPECT_EQ(ok.body["fps"], 60);
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].text, "hello");
+  EXPECT_EQ(asked[0].letters_per_second, 2.5);
+  EXPECT_EQ(asked[0].side, Side::Left);
+  // Defaults: 4 letters/s, the right hand.
+  EXPECT_EQ(post("/api/spell", {{"text", "b"}}).status, 200);
+  ASSERT_EQ(asked.size(), 2u);
+  EXPECT_EQ(asked[1].letters_per_second, 4.0);
+  EXPECT_EQ(asked[1].side, Side::Right);
+  // The hook's error is the request's fault; every other bad field is caught first.
+  expectError(post("/api/spell", {{"text", "a#b"}}), 400, "unknown character '#'");
+  expectError(post("/api/spell", json::object()), 400, "text: missing");
+  expectError(post("/api/spell", {{"text", ""}}), 400, "text: empty");
+  expectError(post("/api/spell", {{"text", 7}}), 400, "text: expected a string");
+  expectError(post("/api/spell", {{"text", std::string(kMaxStudioSpellCharacters + 1, 'a')}}), 400,
+              "at most 200");
+  expectError(post("/api/spell", {{"text", "a"}, {"letters_per_second", 0}}), 400,
+              "letters_per_second");
+  expectError(post("/api/spell", {{"text", "a"}, {"letters_per_second", "fast"}}), 400,
+              "letters_per_second");
+  expectError(post("/api/spell", {{"text", "a"}, {"hand", "up"}}), 400, "hand: must be");
+  expectError(post("/api/spell", {{"text", "a"}, {"speed", 3}}), 400, "speed: unknown field");
+  EXPECT_EQ(asked.size(), 3u);  // only the three well-formed requests reached the hook
+}
+
 TEST_F(StudioApi, LibraryListsEveryEntryWithItsHandshape) {
   Reply lib = send("GET", "/api/library");
   ASSERT_EQ(lib.status, 200);
