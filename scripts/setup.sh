@@ -12,6 +12,7 @@ debian_packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libsqlite3-dev                    # the lexicon (studio)
   libpq-dev postgresql              # the team lexicon on PostgreSQL, and its tests' throw-away server
+  libsodium-dev                     # the lexicon's accounts: Argon2id password hashes, session tokens
   libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev  # the studio's HTTP server
   emscripten node-acorn             # the studio's WebAssembly model
   libceres-dev                      # bounded least squares: the contact solver and the landmark fitter

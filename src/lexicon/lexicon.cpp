@@ -1,5 +1,6 @@
 #include "handshape/lexicon/lexicon.h"
 
+#include "lexicon_impl.h"
 #include "lexicon_store.h"
 #include "migrations.h"
 #include "pg_util.h"
@@ -30,6 +31,10 @@ std::string_view name(LexiconErrorKind kind) {
       return "corrupt row";
     case LexiconErrorKind::Storage:
       return "storage";
+    case LexiconErrorKind::Unauthenticated:
+      return "unauthenticated";
+    case LexiconErrorKind::Forbidden:
+      return "forbidden";
   }
   return "storage";
 }
@@ -281,12 +286,6 @@ LexiconResult<Revision> lexicon_detail::decodeRevision(const RowView& s, const s
   return r;
 }
 
-struct Lexicon::Impl {
-  std::unique_ptr<lexicon_detail::LexiconStore> store;
-  HandshapeMetric metric;
-  std::function<std::string()> clock;
-};
-
 int Lexicon::schemaVersion() { return lexicon_detail::latestSchemaVersion(); }
 
 Lexicon::Lexicon(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -311,6 +310,8 @@ LexiconResult<Lexicon> Lexicon::open(const LexiconSettings& settings) {
   impl->store = std::move(store).value();
   impl->metric = settings.metric ? settings.metric : HandshapeMetric(landmarkMeanDistanceMm);
   impl->clock = settings.clock ? settings.clock : std::function<std::string()>(systemClock);
+  if (Status s = lexicon_detail::initAccounts(settings, &impl->hashing, &impl->session_seconds); !s)
+    return LexiconError{LexiconErrorKind::BadInput, "lexicon: " + s.error()};
   return Lexicon(std::move(impl));
 }
 

@@ -50,6 +50,10 @@ LexiconResult<Revision> decodeRevision(const RowView& row, const std::string& wh
 
 bool isValidUtf8(std::string_view text);
 
+/// A statement parameter or result cell in text form; nullopt is SQL NULL.
+using SqlParam = std::optional<std::string>;
+using SqlRow = std::vector<std::optional<std::string>>;
+
 /// What a write transaction can do. Valid only inside LexiconStore::write.
 class StoreWriter {
  public:
@@ -90,6 +94,14 @@ class LexiconStore {
   virtual LexiconResult<std::int64_t> signCount() = 0;
   /// Every revision by sign id, then number, read in one snapshot.
   virtual LexiconResult<std::vector<Revision>> allRevisions() = 0;
+
+  /// One statement of the accounts' tables (accounts.cpp), written once for
+  /// both backends: parameters ?1, ?2, ... (PostgreSQL's $1, $2, ...) bound
+  /// as text, every column read back as text (NULL as nullopt). A unique key
+  /// violation is a Conflict naming `what`. Runs in its own transaction.
+  virtual LexiconResult<std::vector<SqlRow>> query(const std::string& sql,
+                                                   const std::vector<SqlParam>& params,
+                                                   const std::string& what) = 0;
 };
 
 struct StoreOptions {

@@ -11,7 +11,7 @@ namespace {
 
 // Never edit a migration once it has shipped: files in the field are at its
 // version. Add a new one instead.
-constexpr std::array<const char*, 2> kMigrations = {
+constexpr std::array<const char*, 3> kMigrations = {
     // 1: signs and their append-only revisions.
     R"sql(
 CREATE TABLE signs (
@@ -52,6 +52,43 @@ CREATE INDEX revisions_gloss_key ON revisions (gloss_key);
 CREATE VIEW current_revisions AS
   SELECT r.* FROM revisions r
   WHERE r.number = (SELECT MAX(number) FROM revisions WHERE sign_id = r.sign_id);
+)sql",
+    // 3: accounts (docs/studio.md, "Accounts"): users, their sessions (a
+    // hash of the token, never the token) and reviewers' verdicts, which are
+    // append-only like revisions. Revisions are untouched.
+    R"sql(
+CREATE TABLE users (
+  id            INTEGER PRIMARY KEY,
+  name          TEXT NOT NULL UNIQUE,
+  password_hash TEXT NOT NULL,
+  role          TEXT NOT NULL CHECK (role IN ('transcriber', 'reviewer', 'admin')),
+  created_at    TEXT NOT NULL,
+  disabled      INTEGER NOT NULL DEFAULT 0 CHECK (disabled IN (0, 1))
+);
+CREATE TABLE sessions (
+  token_hash TEXT PRIMARY KEY,
+  user_id    INTEGER NOT NULL REFERENCES users(id),
+  created_at TEXT NOT NULL,
+  expires_at TEXT NOT NULL
+);
+CREATE INDEX sessions_user ON sessions (user_id);
+CREATE TABLE reviews (
+  id          INTEGER PRIMARY KEY,
+  sign_id     INTEGER NOT NULL,
+  revision    INTEGER NOT NULL,
+  reviewer_id INTEGER NOT NULL REFERENCES users(id),
+  verdict     TEXT NOT NULL CHECK (verdict IN ('approved', 'changes_requested')),
+  comment     TEXT NOT NULL DEFAULT '',
+  created_at  TEXT NOT NULL,
+  FOREIGN KEY (sign_id, revision) REFERENCES revisions(sign_id, number)
+);
+CREATE INDEX reviews_revision ON reviews (sign_id, revision);
+CREATE TRIGGER reviews_append_only_update BEFORE UPDATE ON reviews
+BEGIN SELECT RAISE(ABORT, 'reviews are append-only'); END;
+CREATE TRIGGER reviews_append_only_delete BEFORE DELETE ON reviews
+BEGIN SELECT RAISE(ABORT, 'reviews are append-only'); END;
+CREATE TRIGGER users_no_delete BEFORE DELETE ON users
+BEGIN SELECT RAISE(ABORT, 'users are never deleted; disable them'); END;
 )sql",
 };
 

@@ -14,6 +14,7 @@
 #include "migrations.h"
 #include "pg_migrations.h"
 #include "pg_util.h"
+#include <algorithm>
 #include <charconv>
 
 namespace handshape::lexicon_detail {
@@ -147,6 +148,34 @@ class PostgresStore final : public LexiconStore {
   LexiconResult<std::vector<Revision>> allRevisions() override {
     // One statement, so one snapshot: an export never sees half a write.
     return read(kSelect + " FROM revisions ORDER BY sign_id, number", {}, "exporting");
+  }
+  LexiconResult<std::vector<SqlRow>> query(const std::string& sql,
+                                           const std::vector<SqlParam>& params,
+                                           const std::string& what) override {
+    // The statements are written with SQLite's ?N; libpq numbers them $N.
+    std::string pg_sql = sql;
+    std::replace(pg_sql.begin(), pg_sql.end(), '?', '$');
+    std::vector<SqlRow> rows;
+    LexiconStatus status = withConnection([&](PGconn* conn) -> LexiconStatus {
+      PgResult r = pgExec(conn, pg_sql, params);
+      if (!pgOk(r)) {
+        if (pgState(r) == "23505")
+          return LexiconError{LexiconErrorKind::Conflict, what + ": already exists"};
+        return error(conn, r, what);
+      }
+      rows.clear();
+      for (int i = 0; i < PQntuples(r.get()); ++i) {
+        SqlRow row;
+        for (int c = 0; c < PQnfields(r.get()); ++c)
+          row.push_back(PQgetisnull(r.get(), i, c) != 0
+                            ? std::nullopt
+                            : std::optional<std::string>(PQgetvalue(r.get(), i, c)));
+        rows.push_back(std::move(row));
+      }
+      return std::nullopt;
+    });
+    if (status) return *status;
+    return rows;
   }
 
  private:

@@ -163,6 +163,27 @@ class SqliteStore final : public LexiconStore {
       return copyAll(s, "exporting");
     }());
   }
+  LexiconResult<std::vector<SqlRow>> query(const std::string& sql,
+                                           const std::vector<SqlParam>& params,
+                                           const std::string& what) override {
+    std::lock_guard lock(mutex_);
+    Statement s(db_, sql);
+    if (!s.prepared()) return storageError(what, s.prepareCode());
+    for (std::size_t i = 0; i < params.size(); ++i) s.bind(static_cast<int>(i + 1), params[i]);
+    std::vector<SqlRow> rows;
+    const int columns = s.columnCount();
+    for (;;) {
+      const int rc = s.step();
+      if (rc == SQLITE_DONE) return rows;
+      if (rc == SQLITE_CONSTRAINT_UNIQUE || rc == SQLITE_CONSTRAINT_PRIMARYKEY)
+        return LexiconError{LexiconErrorKind::Conflict, what + ": already exists"};
+      if (rc != SQLITE_ROW) return storageError(what, rc);
+      SqlRow row;
+      for (int c = 0; c < columns; ++c)
+        row.push_back(s.isNull(c) ? std::nullopt : std::optional<std::string>(s.text(c)));
+      rows.push_back(std::move(row));
+    }
+  }
 
  private:
   // Called inside write(), which holds the mutex and the file's write lock,

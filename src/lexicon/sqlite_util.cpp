@@ -48,6 +48,7 @@ std::string Statement::text(int column) const {
 }
 
 int Statement::type(int column) const { return sqlite3_column_type(stmt_, column); }
+int Statement::columnCount() const { return sqlite3_column_count(stmt_); }
 
 int exec(sqlite3* db, const char* sql, std::string* error) {
   char* message = nullptr;

@@ -33,6 +33,7 @@ class Statement {
   bool isNull(int column) const;
   std::int64_t integer(int column) const;
   std::string text(int column) const;
+  int columnCount() const;
   /// The column's SQLite type (SQLITE_INTEGER, SQLITE_TEXT, ...).
   int type(int column) const;
 

@@ -59,6 +59,10 @@ int httpStatus(LexiconErrorKind kind) {
       return 500;
     case LexiconErrorKind::Storage:
       return 500;
+    case LexiconErrorKind::Unauthenticated:
+      return 401;
+    case LexiconErrorKind::Forbidden:
+      return 403;
   }
   return 500;
 }

@@ -22,6 +22,7 @@ add_subdirectory(animation)  # fingerspelling and its planner
 # throw-away server (tests/postgres/).
 handshape_add_test(lexicon_test lexicon/lexicon_test.cpp lexicon/lexicon_concurrency_test.cpp
                    lexicon/lexicon_exchange_test.cpp lexicon/lexicon_postgres_test.cpp
+                   lexicon/lexicon_accounts_test.cpp
                    lexicon/lexicon_backends.cpp
                    LIBS handshape::lexicon SQLite::SQLite3 PkgConfig::LIBPQ
                    PROPERTIES FIXTURES_REQUIRED postgres)

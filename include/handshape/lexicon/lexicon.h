@@ -22,6 +22,7 @@
 // side by side, and writers of one sign wait for each other on its row lock.
 
 #include "handshape/formats/handshape_json.h"
+#include "handshape/lexicon/accounts.h"
 #include "handshape/lexicon/handshape_metric.h"
 
 #include <cstdint>
@@ -44,6 +45,8 @@ enum class LexiconErrorKind {
   Busy,        ///< another writer held the file or sign, or every pooled connection, too long (503)
   CorruptRow,  ///< a stored row fails validation (500); names table, row id, column
   Storage,     ///< the database failed: disk full, I/O, not a lexicon, server down (500)
+  Unauthenticated,  ///< wrong name or password, or no valid session (401)
+  Forbidden,        ///< the user's role does not allow it (403)
 };
 std::string_view name(LexiconErrorKind kind);
 
@@ -155,6 +158,11 @@ struct LexiconSettings {
   HandshapeMetric metric{};
   /// Clock for created_at; default: the system clock (UTC). Tests inject one.
   std::function<std::string()> clock{};
+  /// Argon2id cost of new password hashes (accounts.h); default interactive.
+  PasswordHashing password_hashing{};
+  /// How long a sign-in lasts, seconds (1..30 days): a fixed lifetime from
+  /// sign-in, not extended by use.
+  std::int64_t session_seconds = 12 * 3600;
 };
 
 /// Case folding for gloss search: ASCII, Latin-1, Latin Extended-A, Greek and
@@ -219,6 +227,40 @@ class Lexicon {
   /// restore links kept) in one transaction: all or nothing. With Ids::Keep an
   /// id that is taken fails the whole import.
   LexiconResult<int> importAll(const std::vector<SignHistory>& signs, Ids ids = Ids::New);
+
+  // ---- accounts (accounts.h; docs/studio.md, "Accounts") ----
+  /// A new user. The name is folded to lower case and must be 1..64 of
+  /// a-z 0-9 . _ -; the password 8..1024 bytes. A taken name is a Conflict.
+  LexiconResult<User> createUser(const std::string& name, const std::string& password, Role role);
+  /// NotFound for an unknown name.
+  LexiconResult<User> user(const std::string& name) const;
+  /// Every user, by name.
+  LexiconResult<std::vector<User>> users() const;
+  /// Changes a role; refuses (BadInput) to demote the last enabled admin.
+  LexiconResult<User> setRole(const std::string& name, Role role);
+  LexiconResult<User> setPassword(const std::string& name, const std::string& password);
+  /// Disables (no sign-in, sessions end) or enables a user; refuses to
+  /// disable the last enabled admin.
+  LexiconResult<User> setDisabled(const std::string& name, bool disabled);
+  /// The user if the name and password match and the user is enabled; else
+  /// Unauthenticated with one message whatever was wrong (an unknown name
+  /// costs the same Argon2id verification as a wrong password).
+  LexiconResult<User> authenticate(const std::string& name, const std::string& password) const;
+  /// A new session for an enabled user, lasting session_seconds. Also
+  /// removes expired sessions.
+  LexiconResult<Session> createSession(std::int64_t user_id);
+  /// The session of a token; Unauthenticated when unknown, expired, or the
+  /// user is disabled. The user's role is read afresh.
+  LexiconResult<Session> session(const std::string& token) const;
+  /// Ends a session (signing out); an unknown token is not an error.
+  LexiconResult<bool> deleteSession(const std::string& token);
+  /// Appends a verdict on revision `number` of a sign by the user named
+  /// `reviewer`; Forbidden unless that user is an enabled reviewer or admin.
+  LexiconResult<Review> reviewRevision(std::int64_t sign_id, int number,
+                                       const std::string& reviewer, Verdict verdict,
+                                       const std::string& comment);
+  /// Every review of the sign's revisions, by revision, then oldest first.
+  LexiconResult<std::vector<Review>> reviews(std::int64_t sign_id) const;
 
  private:
   struct Impl;

@@ -104,12 +104,17 @@ TEST_P(LexiconMigrations, EveryOlderVersionMigratesWithItsDataKept) {
       std::unique_ptr<RawDb> raw = RawDb::open(path);
       ASSERT_TRUE(raw->migrateTo(from));
       ASSERT_EQ(raw->schemaVersion(), from);
-      // A row as version 1 wrote it (columns of migration 1 only).
-      ASSERT_TRUE(
-          raw->exec("INSERT INTO signs (id, created_at) VALUES (7, '2020-01-01T00:00:00Z');"
-                    "INSERT INTO revisions (sign_id, number, created_at, transcriber, "
-                    "gloss, dominant) VALUES (7, 1, '2020-01-01T00:00:00Z', 'old', "
-                    "'ÄRGER', '{\"index\": {\"bend\": 45}}')"))
+      // A row as version `from` wrote it: migration 1's columns, and from
+      // version 2 on the folded gloss.
+      const bool has_key = from >= 2;
+      ASSERT_TRUE(raw->exec(
+          std::string("INSERT INTO signs (id, created_at) VALUES (7, '2020-01-01T00:00:00Z');"
+                      "INSERT INTO revisions (sign_id, number, created_at, transcriber, "
+                      "gloss, dominant") +
+          (has_key ? ", gloss_key" : "") +
+          ") VALUES (7, 1, '2020-01-01T00:00:00Z', 'old', "
+          "'ÄRGER', '{\"index\": {\"bend\": 45}}'" +
+          (has_key ? ", 'ärger'" : "") + ")"))
           << raw->error();
     }
     Lexicon l = openLexicon(path);
@@ -119,6 +124,9 @@ TEST_P(LexiconMigrations, EveryOlderVersionMigratesWithItsDataKept) {
     EXPECT_EQ(r.value().content.dominant.controls.finger(Finger::Index).bend, 45);
     EXPECT_FALSE(r.value().restored_from.has_value());
     // Migration 2 backfilled the folded gloss, so old rows are searchable.
+    // Migration 3 (accounts) left the revision as it was and added no users.
+    EXPECT_EQ(r.value().content.transcriber, "old");
+    EXPECT_TRUE(l.users().value().empty());
     LexiconResult<std::vector<Revision>> found = l.findByGloss({.text = "ärg"});
     ASSERT_TRUE(found.ok()) << found.error();
     ASSERT_EQ(found.value().size(), 1u) << "from version " << from;
