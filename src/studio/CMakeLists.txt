@@ -55,7 +55,7 @@ include(EmbedFiles)
 handshape_embed_files(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
                       FUNCTION embeddedWebAssets ENTRIES ${entries})
 
-add_library(handshape_studio studio_server.cpp guarded_http.cpp web_mime.cpp
+add_library(handshape_studio studio_server.cpp accounts.cpp guarded_http.cpp web_mime.cpp
             ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
 add_library(handshape::studio ALIAS handshape_studio)
 target_link_libraries(handshape_studio PUBLIC handshape::lexicon PRIVATE PkgConfig::HTTPLIB)

@@ -7,6 +7,7 @@
 #include "handshape/model/hand_model.h"
 #include "handshape/studio/web_assets.h"
 
+#include "accounts.h"
 #include "guarded_http.h"
 #include <algorithm>
 #include <cctype>
@@ -192,6 +193,13 @@ SignContent signContent(const json& body) {
   c.non_dominant = optionalHandshape(body, "non_dominant");
   c.end = optionalHandshape(body, "end");
   return c;
+}
+
+// With accounts, a revision's transcriber is the signed-in user; a
+// transcriber the client sends is ignored (docs/studio.md, "Accounts").
+std::string transcriberOf(const std::string& given) {
+  const Session* session = studio_detail::currentSession();
+  return session ? session->user.name : given;
 }
 
 std::int64_t pathId(const std::string& text, const char* what) {
@@ -520,6 +528,12 @@ struct StudioServer::Impl {
   }
 
   void dispatch(const httplib::Request& req, httplib::Response& res) {
+    std::optional<Session> session;
+    if (settings.accounts && req.path.starts_with("/api/")) {
+      if (auto refused = studio_detail::accountRefusal(lexicon, req, &session))
+        return sendError(res, refused->first, refused->second);
+    }
+    const studio_detail::ScopedSession scoped(session ? &*session : nullptr);
     try {
       std::vector<std::string> allowed;
       const std::vector<std::string> parts = split(req.path);
@@ -706,7 +720,8 @@ struct StudioServer::Impl {
     });
     route("POST", "/api/signs", [this](const httplib::Request& req, auto& res, auto&) {
       const json body = parseBody(req, settings.max_json_bytes);
-      const SignContent c = signContent(body);
+      SignContent c = signContent(body);
+      c.transcriber = transcriberOf(c.transcriber);
       LexiconResult<Revision> r = lexicon.createSign(c);
       if (!r) return sendFailure(res, r);
       res.set_header("Location", "/api/signs/" + std::to_string(r.value().sign_id));
@@ -720,7 +735,8 @@ struct StudioServer::Impl {
     route("PUT", "/api/signs/{}", [this](const httplib::Request& req, auto& res, const Params& p) {
       const std::int64_t id = pathId(p[0], "sign");
       const json body = parseBody(req, settings.max_json_bytes);
-      const SignContent c = signContent(body);
+      SignContent c = signContent(body);
+      c.transcriber = transcriberOf(c.transcriber);
       LexiconResult<Revision> r = lexicon.reviseSign(id, c, intField(body, "base_revision"));
       if (!r) return sendFailure(res, r);
       sendJson(res, 200, revisionToJson(r.value()));
@@ -732,15 +748,26 @@ struct StudioServer::Impl {
             if (req.has_param("base_revision"))
               base = queryInt(req, "base_revision", 0, 1, 1'000'000'000);
             LexiconResult<Revision> r =
-                lexicon.deleteSign(id, req.get_param_value("transcriber"), base);
+                lexicon.deleteSign(id, transcriberOf(req.get_param_value("transcriber")), base);
             if (!r) return sendFailure(res, r);
             sendJson(res, 200, revisionToJson(r.value()));
           });
     route("GET", "/api/signs/{}/revisions", [this](auto&, auto& res, const Params& p) {
-      LexiconResult<std::vector<Revision>> r = lexicon.history(pathId(p[0], "sign"));
+      const std::int64_t id = pathId(p[0], "sign");
+      LexiconResult<std::vector<Revision>> r = lexicon.history(id);
       if (!r) return sendFailure(res, r);
+      // Who did what: each revision with its reviewers' verdicts.
+      LexiconResult<std::vector<Review>> reviews = lexicon.reviews(id);
+      if (!reviews) return sendFailure(res, reviews);
       json out = json::array();
-      for (const Revision& rev : r.value()) out.push_back(revisionToJson(rev));
+      for (const Revision& rev : r.value()) {
+        json j = revisionToJson(rev);
+        j["reviews"] = json::array();
+        for (const Review& review : reviews.value())
+          if (review.revision == rev.number)
+            j["reviews"].push_back(studio_detail::reviewJson(review));
+        out.push_back(std::move(j));
+      }
       sendJson(res, 200, {{"revisions", out}});
     });
     route("GET", "/api/signs/{}/revisions/{}", [this](auto&, auto& res, const Params& p) {
@@ -760,7 +787,8 @@ struct StudioServer::Impl {
               rejectUnknown(body, {"transcriber"});
               transcriber = stringField(body, "transcriber", false);
             }
-            LexiconResult<Revision> r = lexicon.restoreRevision(id, number, transcriber);
+            LexiconResult<Revision> r =
+                lexicon.restoreRevision(id, number, transcriberOf(transcriber));
             if (!r) return sendFailure(res, r);
             sendJson(res, 201, revisionToJson(r.value()));
           });
@@ -797,6 +825,9 @@ struct StudioServer::Impl {
         res.set_content(lexiconToCsv(all.value()), "text/csv; charset=utf-8");
     });
     route("POST", "/api/import", [this](const httplib::Request& req, auto& res, auto&) {
+      // An import writes revisions under any transcriber's name: with
+      // accounts, only an admin may.
+      requireRole(Role::Admin, "importing");
       const std::string format = req.has_param("format") ? req.get_param_value("format") : "json";
       if (format != "json" && format != "csv")
         throw RequestError{400, "format: expected json or csv, got '" + format + "'"};
@@ -827,6 +858,131 @@ struct StudioServer::Impl {
       LexiconResult<int> r = lexicon.importAll(parsed.value());
       if (!r) return sendFailure(res, r);
       sendJson(res, 200, {{"imported_signs", r.value()}, {"imported_revisions", revisions}});
+    });
+    registerAccountRoutes();
+  }
+
+  // With accounts: refuses (403) unless the signed-in user has `role` (an
+  // admin has every role). Without accounts everything is allowed.
+  void requireRole(Role role, const std::string& what) const {
+    const Session* session = studio_detail::currentSession();
+    if (!settings.accounts || !session) return;
+    const Role have = session->user.role;
+    const bool allowed = have == Role::Admin || have == role ||
+                         (role == Role::Transcriber && have == Role::Reviewer);
+    if (!allowed)
+      throw RequestError{403, what + " needs the role " + std::string(name(role)) + "; '" +
+                                  session->user.name + "' is a " + std::string(name(have))};
+  }
+
+  void requireAccounts() const {
+    if (!settings.accounts)
+      throw RequestError{404,
+                         "this studio has no accounts (single-user local mode; start it "
+                         "with --accounts, docs/studio.md \"Accounts\")"};
+  }
+
+  // docs/studio.md, "Accounts".
+  void registerAccountRoutes() {
+    route("GET", "/api/me", [this](auto&, auto& res, auto&) {
+      const Session* session = studio_detail::currentSession();
+      if (!settings.accounts) return sendJson(res, 200, {{"accounts", false}});
+      if (!session) return sendJson(res, 200, {{"accounts", true}, {"user", nullptr}});
+      sendJson(res, 200, studio_detail::sessionJson(*session));
+    });
+    route("POST", "/api/login", [this](const httplib::Request& req, auto& res, auto&) {
+      requireAccounts();
+      const json body = parseBody(req, settings.max_json_bytes);
+      if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+      rejectUnknown(body, {"name", "password"});
+      LexiconResult<User> user = lexicon.authenticate(stringField(body, "name", true),
+                                                      stringField(body, "password", true));
+      if (!user) {
+        if (user.kind() == LexiconErrorKind::Unauthenticated)
+          std::this_thread::sleep_for(std::chrono::milliseconds(settings.login_failure_delay_ms));
+        return sendFailure(res, user);
+      }
+      LexiconResult<Session> session = lexicon.createSession(user.value().id);
+      if (!session) return sendFailure(res, session);
+      res.set_header("Set-Cookie", studio_detail::sessionCookie(session.value()));
+      sendJson(res, 200, studio_detail::sessionJson(session.value()));
+    });
+    route("POST", "/api/logout", [this](auto&, auto& res, auto&) {
+      requireAccounts();
+      const Session* session = studio_detail::currentSession();
+      if (session) {
+        LexiconResult<bool> ended = lexicon.deleteSession(session->token);
+        if (!ended) return sendFailure(res, ended);
+      }
+      res.set_header("Set-Cookie", studio_detail::clearedSessionCookie());
+      sendJson(res, 200, {{"signed_out", true}});
+    });
+    route("POST", "/api/signs/{}/revisions/{}/review",
+          [this](const httplib::Request& req, auto& res, const Params& p) {
+            requireAccounts();
+            const std::int64_t id = pathId(p[0], "sign");
+            const int number = static_cast<int>(pathId(p[1], "revision"));
+            requireRole(Role::Reviewer, "reviewing");
+            const json body = parseBody(req, settings.max_json_bytes);
+            if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+            rejectUnknown(body, {"verdict", "comment"});
+            const std::string verdict_text = stringField(body, "verdict", true);
+            const std::optional<Verdict> verdict = verdictFromName(verdict_text);
+            if (!verdict)
+              throw RequestError{400, "verdict: expected approved or changes_requested, got '" +
+                                          verdict_text + "'"};
+            LexiconResult<Review> r =
+                lexicon.reviewRevision(id, number, studio_detail::currentSession()->user.name,
+                                       *verdict, stringField(body, "comment", false));
+            if (!r) return sendFailure(res, r);
+            sendJson(res, 201, studio_detail::reviewJson(r.value()));
+          });
+    route("GET", "/api/users", [this](auto&, auto& res, auto&) {
+      requireAccounts();
+      requireRole(Role::Admin, "listing users");
+      LexiconResult<std::vector<User>> all = lexicon.users();
+      if (!all) return sendFailure(res, all);
+      json out = json::array();
+      for (const User& u : all.value()) out.push_back(studio_detail::userJson(u));
+      sendJson(res, 200, {{"users", out}});
+    });
+    route("POST", "/api/users", [this](const httplib::Request& req, auto& res, auto&) {
+      requireAccounts();
+      requireRole(Role::Admin, "adding users");
+      const json body = parseBody(req, settings.max_json_bytes);
+      if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+      rejectUnknown(body, {"name", "password", "role"});
+      const std::optional<Role> role = roleFromName(stringField(body, "role", true));
+      if (!role) throw RequestError{400, "role: expected transcriber, reviewer or admin"};
+      LexiconResult<User> u = lexicon.createUser(stringField(body, "name", true),
+                                                 stringField(body, "password", true), *role);
+      if (!u) return sendFailure(res, u);
+      sendJson(res, 201, studio_detail::userJson(u.value()));
+    });
+    route("PUT", "/api/users/{}", [this](const httplib::Request& req, auto& res, const Params& p) {
+      requireAccounts();
+      requireRole(Role::Admin, "changing users");
+      const json body = parseBody(req, settings.max_json_bytes);
+      if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
+      rejectUnknown(body, {"role", "password", "disabled"});
+      LexiconResult<User> u = lexicon.user(p[0]);
+      if (!u) return sendFailure(res, u);
+      if (body.contains("role")) {
+        const std::optional<Role> role = roleFromName(stringField(body, "role", true));
+        if (!role) throw RequestError{400, "role: expected transcriber, reviewer or admin"};
+        u = lexicon.setRole(p[0], *role);
+        if (!u) return sendFailure(res, u);
+      }
+      if (body.contains("password")) {
+        u = lexicon.setPassword(p[0], stringField(body, "password", true));
+        if (!u) return sendFailure(res, u);
+      }
+      if (const auto d = body.find("disabled"); d != body.end()) {
+        if (!d->is_boolean()) throw RequestError{400, "disabled: expected true or false"};
+        u = lexicon.setDisabled(p[0], d->get<bool>());
+        if (!u) return sendFailure(res, u);
+      }
+      sendJson(res, 200, studio_detail::userJson(u.value()));
     });
   }
 };

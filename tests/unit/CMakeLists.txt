@@ -31,6 +31,7 @@ target_compile_definitions(lexicon_test PRIVATE
   HANDSHAPE_TEST_POSTGRES_CONNINFO_FILE="${HANDSHAPE_TEST_POSTGRES_STATE}/conninfo")
 if(HANDSHAPE_BUILD_STUDIO)
   handshape_add_test(studio_test studio/studio_server_test.cpp studio/studio_slow_clients_test.cpp
+                     studio/studio_accounts_test.cpp
                      LIBS handshape::studio SQLite::SQLite3 PkgConfig::HTTPLIB)
   # Two studios on one PostgreSQL lexicon (the fixture's server).
   handshape_add_test(studio_postgres_test studio/studio_postgres_test.cpp

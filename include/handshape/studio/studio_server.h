@@ -9,8 +9,9 @@
 // answers only requests addressed to a loopback name or the bound address
 // (so a web page elsewhere cannot reach it through DNS rebinding); requests
 // that change the lexicon must come from the studio's own page (Origin) with
-// a JSON or CSV body (no cross-site form posts); beyond loopback, the API
-// needs a token (docs/studio.md, "Security").
+// a JSON or CSV body (no cross-site form posts); with accounts, the API
+// needs a signed-in session and writes a CSRF header, and without them
+// beyond loopback, a token (docs/studio.md, "Security").
 
 #include "handshape/controls/controls.h"
 #include "handshape/core/result.h"
@@ -72,6 +73,16 @@ struct StudioSettings {
   /// opened with `?token=TOKEN` (docs/studio.md, "Security"). `handshape
   /// studio` sets one whenever it binds beyond loopback.
   std::string api_token{};
+  /// Accounts mode (docs/studio.md, "Accounts"): every /api/ request but
+  /// health, sign-in and /api/me needs a signed-in session, every write its
+  /// CSRF header; a revision's transcriber is the signed-in user; reviewers
+  /// review; admins manage users and import. `handshape studio` turns it on
+  /// beyond loopback, on a PostgreSQL lexicon, or with --accounts. Off: the
+  /// single-user local mode, no sign-in.
+  bool accounts = false;
+  /// A failed sign-in is answered only after this delay (milliseconds), which
+  /// slows password guessing to a worker thread's worth per second each.
+  int login_failure_delay_ms = 1000;
   /// Seconds without progress on one read or write before a connection is
   /// dropped.
   int read_timeout_seconds = 5;
