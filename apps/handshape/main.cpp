@@ -259,6 +259,8 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   studio_cmd->add_flag("!--no-seed", studio.seed,
                        "do not fill a new lexicon with the library handshapes");
+  studio_cmd->add_flag("--accounts", studio.accounts,
+                       "require sign-in (always on beyond loopback and on PostgreSQL)");
   studio_cmd->add_option("--web-root", studio.web_root,
                          "serve the page from this directory instead of the built-in files");
 
@@ -272,6 +274,38 @@ int run(int argc, char** argv) {
       ->required();
   copy_cmd->add_option("TO", lexicon_copy.to, "target, empty or new: a file or a PostgreSQL URI")
       ->required();
+  // `handshape lexicon user ...`: accounts (docs/studio.md, "Accounts").
+  cli::LexiconUserSettings lexicon_user;
+  CLI::App* user_cmd =
+      lexicon_cmd->add_subcommand("user", "Manage the accounts of a lexicon (studio sign-in)");
+  user_cmd->require_subcommand(1);
+  using UserAction = cli::LexiconUserSettings::Action;
+  auto user_action = [&](const char* name, const char* help, UserAction action, bool named,
+                         bool with_role) {
+    CLI::App* cmd = user_cmd->add_subcommand(name, help);
+    cmd->add_option("--db", lexicon_user.db, "the lexicon: an SQLite file or a PostgreSQL URI")
+        ->capture_default_str();
+    if (named) cmd->add_option("NAME", lexicon_user.name, "the user name")->required();
+    if (with_role && action == UserAction::Add)
+      cmd->add_option("--role", lexicon_user.role, "transcriber, reviewer or admin")
+          ->check(CLI::IsMember({"transcriber", "reviewer", "admin"}))
+          ->capture_default_str();
+    if (with_role && action == UserAction::Role)
+      cmd->add_option("ROLE", lexicon_user.role, "transcriber, reviewer or admin")
+          ->check(CLI::IsMember({"transcriber", "reviewer", "admin"}))
+          ->required();
+    cmd->callback([&lexicon_user, action] { lexicon_user.action = action; });
+    return cmd;
+  };
+  user_action("add", "Add a user; the password is read from standard input", UserAction::Add, true,
+              true);
+  user_action("role", "Change a user's role", UserAction::Role, true, true);
+  user_action("password", "Set a user's password (read from standard input)", UserAction::Password,
+              true, false);
+  user_action("disable", "Disable a user (no sign-in; its sessions end)", UserAction::Disable, true,
+              false);
+  user_action("enable", "Enable a disabled user", UserAction::Enable, true, false);
+  user_action("list", "List the users with their roles", UserAction::List, false, false);
 
   CLI11_PARSE(app, argc, argv);
 
@@ -316,6 +350,7 @@ int run(int argc, char** argv) {
   }
   if (*studio_cmd) return cli::runStudio(studio);
   if (*copy_cmd) return cli::runLexiconCopy(lexicon_copy);
+  if (*user_cmd) return cli::runLexiconUser(lexicon_user);
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;

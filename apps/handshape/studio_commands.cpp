@@ -13,6 +13,7 @@
 #include "handshape/studio/studio_server.h"
 
 #include "commands.h"
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -21,25 +22,10 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <sys/random.h>
 #include <thread>
 
 namespace handshape::cli {
 namespace {
-
-// 128 bits from the kernel's generator, as hex: the API token when the
-// studio is reachable from other machines.
-std::optional<std::string> randomToken() {
-  unsigned char bytes[16];
-  if (::getrandom(bytes, sizeof bytes, 0) != static_cast<ssize_t>(sizeof bytes))
-    return std::nullopt;
-  std::string hex;
-  for (unsigned char b : bytes) {
-    hex += "0123456789abcdef"[b >> 4];
-    hex += "0123456789abcdef"[b & 15];
-  }
-  return hex;
-}
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onSignal(int) { g_stop = 1; }
@@ -181,23 +167,31 @@ int runStudio(const StudioCommandSettings& settings) {
   hooks.hand_glb = [&hand_glb](Side side) { return hand_glb.get(side); };
   ThumbnailCache thumbnails(hooks.library);
   hooks.thumbnail = [&thumbnails](const LibraryShape& e) { return thumbnails.get(e.id); };
-  // Beyond loopback anyone on the network could write to the lexicon: the
-  // API then needs a token, printed in the address to open.
+  // Beyond loopback anyone on the network could reach the lexicon, and on a
+  // PostgreSQL server it is shared: then everyone signs in (docs/studio.md,
+  // "Accounts"), which also says who transcribed what. Accounts replace the
+  // access token that an exposed studio without them would need.
   const bool exposed = !isLoopbackAddress(settings.host);
-  std::string token;
-  if (exposed) {
-    std::optional<std::string> t = randomToken();
-    if (!t) {
-      std::cerr << "Error: cannot make an access token (getrandom failed)\n";
+  const bool shared = lexiconBackendOf(settings.db) == LexiconBackend::Postgres;
+  const bool accounts = settings.accounts || exposed || shared;
+  if (accounts) {
+    LexiconResult<std::vector<User>> users = lex.users();
+    if (!users) {
+      std::cerr << "Error reading the users of " << db_name << ": " << users.error() << '\n';
       return kExitBadInput;
     }
-    token = *t;
+    const bool has_admin = std::any_of(users.value().begin(), users.value().end(),
+                                       [](const User& u) { return u.role == Role::Admin; });
+    if (!has_admin)
+      std::cerr << "warning: " << db_name
+                << " has no admin yet, so nobody can manage users from the studio; create "
+                   "one: handshape lexicon user add NAME --role admin --db ...\n";
   }
   StudioServer server(lex,
                       {.host = settings.host,
                        .port = settings.port,
                        .web_root = settings.web_root,
-                       .api_token = token},
+                       .accounts = accounts},
                       std::move(hooks));
   if (Status s = server.start(); !s) {
     std::cerr << "Error: " << s.error() << '\n';
@@ -205,16 +199,18 @@ int runStudio(const StudioCommandSettings& settings) {
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  const char* mode = accounts ? "; sign-in required" : "";
   if (exposed) {
     std::cerr << "warning: the studio listens on " << settings.host << ":" << server.port()
-              << ", reachable from other machines; the API needs the access token in the "
-                 "address below (plain HTTP: anyone who can see the traffic can read it)\n";
-    std::cout << "Handshape studio: open " << server.url() << "?token=" << token
-              << "  (listening on " << settings.host << ":" << server.port()
-              << ", from another machine use this machine's address; lexicon " << db_name
+              << ", reachable from other machines, over plain HTTP: anyone who can see the "
+                 "traffic can read passwords and session cookies; put it behind HTTPS "
+                 "(docs/studio.md, \"Security\")\n";
+    std::cout << "Handshape studio: open " << server.url() << "  (listening on " << settings.host
+              << ":" << server.port()
+              << ", from another machine use this machine's address; lexicon " << db_name << mode
               << "; Ctrl-C stops)" << std::endl;
   } else {
-    std::cout << "Handshape studio: open " << server.url() << "  (lexicon " << db_name
+    std::cout << "Handshape studio: open " << server.url() << "  (lexicon " << db_name << mode
               << "; Ctrl-C stops)" << std::endl;
   }
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));

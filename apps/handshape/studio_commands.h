@@ -15,6 +15,9 @@ struct StudioCommandSettings {
   int port = 8080;                 ///< 0 picks a free port
   bool seed = true;                ///< fill a new, empty lexicon with the library handshapes
   std::string web_root{};          ///< serve the page from this directory (development)
+  /// Require sign-in (docs/studio.md, "Accounts"); on anyway beyond loopback
+  /// and on a PostgreSQL lexicon.
+  bool accounts = false;
 };
 /// Serves until SIGINT or SIGTERM. Exit code 0 after a clean stop, 1 when the
 /// lexicon cannot be opened or the port cannot be bound.

@@ -1,7 +1,8 @@
 // `handshape lexicon copy FROM TO` as a user runs it: a file to a PostgreSQL
 // database and back without loss (both exported and compared), and its
 // refusals: a source that does not exist, a target that is not empty; and
-// `handshape studio --db` naming a PostgreSQL server that is down.
+// `handshape studio --db` naming a PostgreSQL server that is down; and
+// `handshape lexicon user`, the accounts of either backend.
 #include "handshape/lexicon/lexicon.h"
 #include "handshape/lexicon/lexicon_exchange.h"
 
@@ -83,6 +84,44 @@ TEST(CliStudioPostgres, AServerThatIsDownIsAnErrorWithoutThePassword) {
       << r.err;
   EXPECT_NE(r.err.find("cannot connect"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("secret"), std::string::npos) << r.err;
+}
+
+TEST(CliLexiconUser, AnAdminAddsUsersAndSetsRolesWithThePasswordFromStandardInput) {
+  for (TestBackend backend : {TestBackend::Sqlite, TestBackend::Postgres}) {
+    TestStorage storage(backend);
+    const std::string db = " --db " + shellQuote(storage.fresh());
+    const auto add =
+        runCommand(kCli + " lexicon user add Root --role admin" + db, "root password\n");
+    ASSERT_EQ(add.exit_code, 0) << add.err;
+    EXPECT_EQ(add.out, "root\tadmin\n");
+    EXPECT_EQ(runCommand(kCli + " lexicon user add ana" + db, "ana password\n").exit_code, 0);
+    const auto taken = runCommand(kCli + " lexicon user add ANA" + db, "other password\n");
+    EXPECT_EQ(taken.exit_code, 1);
+    EXPECT_NE(taken.err.find("already exists"), std::string::npos) << taken.err;
+    const auto short_password = runCommand(kCli + " lexicon user add bo" + db, "short\n");
+    EXPECT_EQ(short_password.exit_code, 1);
+    EXPECT_NE(short_password.err.find("password: shorter than 8"), std::string::npos)
+        << short_password.err;
+    const auto role = runCommand(kCli + " lexicon user role ana reviewer" + db);
+    ASSERT_EQ(role.exit_code, 0) << role.err;
+    const auto last_admin = runCommand(kCli + " lexicon user role root transcriber" + db);
+    EXPECT_EQ(last_admin.exit_code, 1);
+    EXPECT_NE(last_admin.err.find("only enabled admin"), std::string::npos) << last_admin.err;
+    const auto list = runCommand(kCli + " lexicon user list" + db);
+    ASSERT_EQ(list.exit_code, 0) << list.err;
+    EXPECT_EQ(list.out, "ana\treviewer\nroot\tadmin\n");
+    ASSERT_EQ(runCommand(kCli + " lexicon user disable ana" + db).exit_code, 0);
+    EXPECT_EQ(runCommand(kCli + " lexicon user list" + db).out,
+              "ana\treviewer\tdisabled\nroot\tadmin\n");
+  }
+}
+
+TEST(CliLexiconUser, OnlyAddCreatesALexicon) {
+  TestStorage files(TestBackend::Sqlite);
+  const std::string missing = files.fresh();
+  const auto r = runCommand(kCli + " lexicon user list --db " + shellQuote(missing));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -54,9 +54,10 @@ TEST(CliStudio, ATakenPortIsAnError) {
   EXPECT_NE(usage.err.find("70000"), std::string::npos) << usage.err;
 }
 
-// Bound beyond loopback, the studio warns, and its API answers only requests
-// with the token it printed.
-TEST(CliStudio, BeyondLoopbackItWarnsAndTheApiNeedsThePrintedToken) {
+// Bound beyond loopback, the studio warns (plain HTTP; no admin yet) and
+// requires sign-in: accounts replace the access token (docs/studio.md,
+// "Security").
+TEST(CliStudio, BeyondLoopbackItWarnsAndRequiresSignIn) {
   testing::TempDir dir;
   // `exec` makes the shell's pid, printed first, the studio's.
   const std::string command = "echo $$; exec " + kCli + " studio --host 0.0.0.0 --port 0 " +
@@ -70,21 +71,17 @@ TEST(CliStudio, BeyondLoopbackItWarnsAndTheApiNeedsThePrintedToken) {
   ASSERT_NE(std::fgets(line, sizeof line, out), nullptr) << "the studio printed nothing";
   const std::string banner = line;
   ::kill(pid, SIGTERM);
-  // The address to open carries the token; read it, then ask the API.
-  const auto token_at = banner.find("?token=");
-  const auto port_at = banner.find("127.0.0.1:");
-  ASSERT_NE(token_at, std::string::npos) << banner;
-  ASSERT_NE(port_at, std::string::npos) << banner;
   EXPECT_NE(banner.find("listening on 0.0.0.0:"), std::string::npos) << banner;
-  const std::string token = banner.substr(token_at + 7, 32);
-  EXPECT_EQ(token.find_first_not_of("0123456789abcdef"), std::string::npos) << token;
+  EXPECT_NE(banner.find("sign-in required"), std::string::npos) << banner;
+  EXPECT_EQ(banner.find("?token="), std::string::npos) << banner;
   std::string all = banner;
   while (std::fgets(line, sizeof line, out) != nullptr) all += line;
   EXPECT_EQ(::pclose(out), 0) << "a clean stop on SIGTERM: " << all;
   std::ifstream err_file(dir.file("err"));
   const std::string err((std::istreambuf_iterator<char>(err_file)), {});
   EXPECT_NE(err.find("warning: the studio listens on 0.0.0.0"), std::string::npos) << err;
-  EXPECT_NE(err.find("access token"), std::string::npos) << err;
+  EXPECT_NE(err.find("HTTPS"), std::string::npos) << err;
+  EXPECT_NE(err.find("has no admin yet"), std::string::npos) << err;
 }
 
 }  // namespace
