@@ -1,7 +1,14 @@
 // The studio's JSON API (docs/studio.md): every call returns the parsed body
 // or throws an Error carrying the server's message.
+
+// With accounts (docs/studio.md, "Accounts"): the session's CSRF token, sent
+// with every write; the session itself is an HttpOnly cookie.
+let csrfToken = '';
+export function setCsrfToken(token) { csrfToken = token || ''; }
+
 async function call(method, path, body, rawType) {
   const options = { method, headers: {} };
+  if (method !== 'GET' && csrfToken) options.headers['X-CSRF-Token'] = csrfToken;
   if (rawType) {
     options.headers['Content-Type'] = rawType;
     options.body = body;
@@ -35,4 +42,9 @@ export const api = {
   importLexicon: (text, format) =>
     call('POST', `/api/import?format=${format}`, text, format === 'csv' ? 'text/csv' : 'application/json'),
   nearSigns: (shape, limit = 10) => call('POST', '/api/search/handshape', { handshape: shape, limit }),
+  me: () => call('GET', '/api/me'),
+  login: (name, password) => call('POST', '/api/login', { name, password }),
+  logout: () => call('POST', '/api/logout'),
+  review: (id, n, verdict, comment) =>
+    call('POST', `/api/signs/${id}/revisions/${n}/review`, { verdict, comment }),
 };

@@ -1,7 +1,7 @@
 // The transcription studio page (docs/studio.md): shape a hand with the
 // paper's 16 controls (§4), see it at once, start from a library handshape,
 // save it to the lexicon, find it again, and restore older revisions.
-import { api } from '/api.js';
+import { api, setCsrfToken } from '/api.js';
 import { loadModel } from '/model.js';
 import { HandView } from '/view.js';
 
@@ -198,6 +198,16 @@ class Studio {
     $('import-file').addEventListener('change', () => this.importFile());
     $('transcriber').value = localStorage.getItem('handshape.transcriber') || '';
     $('transcriber').addEventListener('change', () => localStorage.setItem('handshape.transcriber', $('transcriber').value));
+  }
+
+  // Signed in (accounts): the transcriber is the user, not a free field.
+  setUser(user) {
+    this.user = user;
+    if (!user) return;
+    $('transcriber').value = user.name;
+    $('transcriber').readOnly = true;
+    $('transcriber').title = 'With accounts, what you save is recorded as yours';
+    $('review-comment-label').hidden = !(user.role === 'reviewer' || user.role === 'admin');
   }
 
   // ---- state, undo/redo ----
@@ -400,7 +410,7 @@ class Studio {
   }
   async save(asNew) {
     if (!$('gloss').value.trim()) { setStatus('Give the sign a gloss first', true); $('gloss').focus(); return; }
-    localStorage.setItem('handshape.transcriber', $('transcriber').value);
+    if (!this.user) localStorage.setItem('handshape.transcriber', $('transcriber').value);
     try {
       let r;
       if (this.openSign && !asNew) r = await api.reviseSign(this.openSign.id, { ...this.content(), base_revision: this.openSign.revision });
@@ -520,6 +530,30 @@ class Studio {
       view.title = 'Show this revision\'s handshape (nothing is saved)';
       view.onclick = () => this.loadHandshape(r.dominant);
       li.appendChild(view);
+      for (const rv of r.reviews || []) {
+        const line = document.createElement('div');
+        line.className = `review ${rv.verdict}`;
+        line.textContent = `${rv.verdict === 'approved' ? 'Approved' : 'Changes asked'} by ${rv.reviewer}` +
+          ` ${rv.created_at.replace('T', ' ').slice(0, 19)}${rv.comment ? ': ' + rv.comment : ''}`;
+        li.appendChild(line);
+      }
+      if (this.user && (this.user.role === 'reviewer' || this.user.role === 'admin')) {
+        for (const [verdict, label] of [['approved', 'Approve'], ['changes_requested', 'Ask for changes']]) {
+          const b = document.createElement('button');
+          b.type = 'button';
+          b.textContent = label;
+          b.title = 'Review this revision (with the comment above)';
+          b.onclick = async () => {
+            try {
+              await api.review(this.openSign.id, r.revision, verdict, $('review-comment').value);
+              $('review-comment').value = '';
+              setStatus(`Reviewed revision ${r.revision}: ${label.toLowerCase()}`);
+              await this.loadHistory();
+            } catch (e) { setStatus(e.message, true); }
+          };
+          li.appendChild(b);
+        }
+      }
       if (r.revision !== revisions.length) {
         const restore = document.createElement('button');
         restore.type = 'button';
@@ -628,8 +662,41 @@ function escapeHtml(s) {
   return String(s).replace(/[&<>"']/g, c => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
 }
 
+// With accounts and nobody signed in, the sign-in form until a sign-in
+// succeeds; returns the signed-in user, or null in the single-user mode.
+async function signIn() {
+  let me = await api.me();
+  if (!me.accounts) return null;
+  if (!me.user) {
+    $('sign-in').hidden = false;
+    $('sign-in-name').focus();
+    me = await new Promise(resolve => {
+      $('sign-in-form').addEventListener('submit', async e => {
+        e.preventDefault();
+        try {
+          resolve(await api.login($('sign-in-name').value, $('sign-in-password').value));
+        } catch (err) {
+          $('sign-in-error').textContent = err.message;
+          $('sign-in-password').select();
+        }
+      });
+    });
+    $('sign-in').hidden = true;
+    $('sign-in-password').value = '';
+  }
+  setCsrfToken(me.csrf_token);
+  $('account').hidden = false;
+  $('signed-in-as').textContent = `Signed in as ${me.user.name} (${me.user.role})`;
+  $('sign-out').onclick = async () => {
+    try { await api.logout(); } catch (e) { setStatus(e.message, true); return; }
+    window.location.reload();
+  };
+  return me.user;
+}
+
 async function start() {
   setStatus('Loading the model…');
+  const user = await signIn();
   // Until the studio is up, say why pressing Enter in the form saves nothing
   // (index.html keeps the form from submitting itself).
   const early = e => { e.preventDefault(); setStatus('Not saved: the studio is still loading', true); };
@@ -638,6 +705,7 @@ async function start() {
   const view = new HandView($('canvas-holder'), model);
   $('save-form').removeEventListener('submit', early);
   const studio = new Studio(model, view);
+  studio.setUser(user);
   studio.setOpen(null);
   // The skinned hand of both sides (capsules until they arrive, or if the
   // server has no mesh), and the library picker.
