@@ -70,8 +70,8 @@ struct StudioSettings {
   std::string web_root{};
   /// When not empty, every /api/ request must carry this secret, as
   /// `Authorization: Bearer TOKEN` or as the cookie the page gets when it is
-  /// opened with `?token=TOKEN` (docs/studio.md, "Security"). `handshape
-  /// studio` sets one whenever it binds beyond loopback.
+  /// opened with `?token=TOKEN` (docs/studio.md, "Security"), for programs
+  /// that embed the server; `handshape studio` uses accounts instead.
   std::string api_token{};
   /// Accounts mode (docs/studio.md, "Accounts"): every /api/ request but
   /// health, sign-in and /api/me needs a signed-in session, every write its
