@@ -91,7 +91,36 @@ Status checkPassword(const std::string& password) {
   return Ok{};
 }
 
-LexiconResult<std::string> hashPassword(const PasswordHashing& cost, const std::string& password) {
+// At most this many Argon2id hashes or verifications at once per Lexicon;
+// the others wait. Each takes memlimit bytes (64 MiB at the interactive
+// cost) while it runs, so a burst of sign-ins to a studio with 32 workers
+// would otherwise take 2 GiB (docs/studio.md, "Accounts").
+constexpr int kMaxConcurrentHashing = 4;
+
+class HashingSlot {
+ public:
+  explicit HashingSlot(lexicon_detail::HashingGate& gate) : gate_(gate) {
+    std::unique_lock lock(gate_.mutex);
+    gate_.done.wait(lock, [&] { return gate_.running < kMaxConcurrentHashing; });
+    ++gate_.running;
+  }
+  HashingSlot(const HashingSlot&) = delete;
+  HashingSlot& operator=(const HashingSlot&) = delete;
+  ~HashingSlot() {
+    {
+      std::lock_guard lock(gate_.mutex);
+      --gate_.running;
+    }
+    gate_.done.notify_one();
+  }
+
+ private:
+  lexicon_detail::HashingGate& gate_;
+};
+
+LexiconResult<std::string> hashPassword(lexicon_detail::HashingGate& gate,
+                                        const PasswordHashing& cost, const std::string& password) {
+  const HashingSlot slot(gate);
   char out[crypto_pwhash_STRBYTES];
   if (crypto_pwhash_str_alg(out, password.data(), password.size(), cost.opslimit, cost.memlimit,
                             crypto_pwhash_ALG_ARGON2ID13) != 0)
@@ -198,7 +227,7 @@ LexiconResult<User> Lexicon::createUser(const std::string& raw_name, const std::
   LexiconResult<std::string> n = userName(raw_name);
   if (!n) return n.failure();
   if (Status s = checkPassword(password); !s) return badInput(s.error());
-  LexiconResult<std::string> hash = hashPassword(impl_->hashing, password);
+  LexiconResult<std::string> hash = hashPassword(impl_->hashing_gate, impl_->hashing, password);
   if (!hash) return hash.failure();
   LexiconResult<std::vector<SqlRow>> rows = impl_->store->query(
       std::string("INSERT INTO users (name, password_hash, role, created_at, disabled) "
@@ -269,7 +298,7 @@ LexiconResult<User> Lexicon::setPassword(const std::string& raw_name, const std:
   LexiconResult<User> before = user(raw_name);
   if (!before) return before;
   if (Status s = checkPassword(password); !s) return badInput(s.error());
-  LexiconResult<std::string> hash = hashPassword(impl_->hashing, password);
+  LexiconResult<std::string> hash = hashPassword(impl_->hashing_gate, impl_->hashing, password);
   if (!hash) return hash.failure();
   LexiconResult<std::vector<SqlRow>> rows =
       impl_->store->query("UPDATE users SET password_hash = ?2 WHERE id = ?1",
@@ -306,7 +335,8 @@ LexiconResult<User> Lexicon::authenticate(const std::string& raw_name,
   std::call_once(impl_->decoy_once, [this] {
     unsigned char random[16];
     randombytes_buf(random, sizeof random);
-    LexiconResult<std::string> h = hashPassword(impl_->hashing, hex(random, sizeof random));
+    LexiconResult<std::string> h =
+        hashPassword(impl_->hashing_gate, impl_->hashing, hex(random, sizeof random));
     if (h) impl_->decoy_hash = h.value();
   });
   LexiconResult<std::string> n = userName(raw_name);
@@ -326,8 +356,11 @@ LexiconResult<User> Lexicon::authenticate(const std::string& raw_name,
   // crypto_pwhash_str_verify compares in constant time; the decoy makes an
   // unknown name cost one verification too.
   const std::string& hash = stored ? *stored : impl_->decoy_hash;
-  const bool match = !hash.empty() && password.size() <= kMaxPasswordBytes &&
-                     crypto_pwhash_str_verify(hash.c_str(), password.data(), password.size()) == 0;
+  bool match = false;
+  if (!hash.empty() && password.size() <= kMaxPasswordBytes) {
+    const HashingSlot slot(impl_->hashing_gate);
+    match = crypto_pwhash_str_verify(hash.c_str(), password.data(), password.size()) == 0;
+  }
   if (!stored || !match || found.value().disabled) return wrongCredentials();
   return found;
 }

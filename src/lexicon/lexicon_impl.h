@@ -5,12 +5,23 @@
 #include "handshape/lexicon/lexicon.h"
 
 #include "lexicon_store.h"
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 
 namespace handshape {
+
+namespace lexicon_detail {
+/// The Argon2id hashes and verifications running now (accounts.cpp bounds
+/// them).
+struct HashingGate {
+  std::mutex mutex;
+  std::condition_variable done;
+  int running = 0;
+};
+}  // namespace lexicon_detail
 
 struct Lexicon::Impl {
   std::unique_ptr<lexicon_detail::LexiconStore> store;
@@ -23,6 +34,7 @@ struct Lexicon::Impl {
   // so an unknown name takes as long as a wrong password.
   mutable std::once_flag decoy_once;
   mutable std::string decoy_hash;
+  mutable lexicon_detail::HashingGate hashing_gate;
 };
 
 namespace lexicon_detail {
