@@ -865,8 +865,9 @@ struct StudioServer::Impl {
   // With accounts: refuses (403) unless the signed-in user has `role` (an
   // admin has every role). Without accounts everything is allowed.
   void requireRole(Role role, const std::string& what) const {
+    if (!settings.accounts) return;
     const Session* session = studio_detail::currentSession();
-    if (!settings.accounts || !session) return;
+    if (!session) throw RequestError{401, what + " needs a signed-in user"};
     const Role have = session->user.role;
     const bool allowed = have == Role::Admin || have == role ||
                          (role == Role::Transcriber && have == Role::Reviewer);
