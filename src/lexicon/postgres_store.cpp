@@ -156,7 +156,7 @@ class PostgresStore final : public LexiconStore {
     std::string pg_sql = sql;
     std::replace(pg_sql.begin(), pg_sql.end(), '?', '$');
     std::vector<SqlRow> rows;
-    LexiconStatus status = withConnection([&](PGconn* conn) -> LexiconStatus {
+    auto run = [&](PGconn* conn) -> LexiconStatus {
       PgResult r = pgExec(conn, pg_sql, params);
       if (!pgOk(r)) {
         if (pgState(r) == "23505")
@@ -173,9 +173,32 @@ class PostgresStore final : public LexiconStore {
         rows.push_back(std::move(row));
       }
       return std::nullopt;
-    });
-    if (status) return *status;
-    return rows;
+    };
+    if (pg_sql.starts_with("SELECT")) {
+      if (LexiconStatus status = withConnection(run)) return *status;
+      return rows;
+    }
+    // A write, as write() runs one: a pooled connection found dead at BEGIN
+    // is replaced (nothing was sent); a failure after BEGIN is reported,
+    // never repeated, since the COMMIT may have landed.
+    constexpr int kAttempts = 4;
+    for (int attempt = 1;; ++attempt) {
+      LexiconResult<PgPool::Lease> lease = pool_.acquire();
+      if (!lease) return lease.failure();
+      PGconn* conn = lease.value().get();
+      PgResult begin = pgExec(conn, "BEGIN");
+      if (!pgOk(begin)) {
+        if (lease.value().reused() && lease.value().broken() && attempt < kAttempts) continue;
+        return error(conn, begin, what);
+      }
+      if (LexiconStatus failed = run(conn)) {
+        pgExec(conn, "ROLLBACK");
+        return *failed;
+      }
+      PgResult commit = pgExec(conn, "COMMIT");
+      if (!pgOk(commit)) return error(conn, commit, what);
+      return rows;
+    }
   }
 
  private:

@@ -235,6 +235,22 @@ TEST_P(LexiconAccounts, ReviewersReviewRevisionsAndReviewsAreAppendOnly) {
   EXPECT_EQ(raw->scalar("SELECT COUNT(*) FROM reviews"), "2");
 }
 
+TEST(LexiconAccountsPostgres, SignInSurvivesConnectionsTheServerDropped) {
+  TestStorage storage(TestBackend::Postgres);
+  const std::string db = storage.fresh();
+  Lexicon l = Lexicon::open({.path = db, .pool_size = 3, .password_hashing = kFastHashing}).value();
+  const User ana = l.createUser("ana", "correct horse", Role::Transcriber).value();
+  // As a server restart or an administrator would: end every pooled
+  // connection; the next writes (a sign-in's) find them dead at BEGIN.
+  std::unique_ptr<RawDb> raw = RawDb::open(db);
+  raw->scalar(
+      "SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE datname = "
+      "current_database() AND application_name = 'handshape'");
+  LexiconResult<Session> s = l.createSession(ana.id);
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_TRUE(l.session(s.value().token).ok());
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, LexiconAccounts,
                          ::testing::Values(TestBackend::Sqlite, TestBackend::Postgres),
                          BackendName());
