@@ -22,6 +22,7 @@ add_subdirectory(animation)  # fingerspelling and its planner
 # throw-away server (tests/postgres/).
 handshape_add_test(lexicon_test lexicon/lexicon_test.cpp lexicon/lexicon_concurrency_test.cpp
                    lexicon/lexicon_exchange_test.cpp lexicon/lexicon_postgres_test.cpp
+                   lexicon/lexicon_accounts_test.cpp
                    lexicon/lexicon_backends.cpp
                    LIBS handshape::lexicon SQLite::SQLite3 PkgConfig::LIBPQ
                    PROPERTIES FIXTURES_REQUIRED postgres)
@@ -30,6 +31,7 @@ target_compile_definitions(lexicon_test PRIVATE
   HANDSHAPE_TEST_POSTGRES_CONNINFO_FILE="${HANDSHAPE_TEST_POSTGRES_STATE}/conninfo")
 if(HANDSHAPE_BUILD_STUDIO)
   handshape_add_test(studio_test studio/studio_server_test.cpp studio/studio_slow_clients_test.cpp
+                     studio/studio_accounts_test.cpp
                      LIBS handshape::studio SQLite::SQLite3 PkgConfig::HTTPLIB)
   # Two studios on one PostgreSQL lexicon (the fixture's server).
   handshape_add_test(studio_postgres_test studio/studio_postgres_test.cpp
