@@ -9,11 +9,12 @@ import { chromium } from 'playwright-core';
 
 export const CHROMIUM = process.env.HANDSHAPE_CHROMIUM || '/usr/bin/chromium';
 
-/// Starts `handshape studio` and resolves to {url, stop(), db, dir}.
-export async function startStudio(cli, { db, dir } = {}) {
+/// Starts `handshape studio` (with `args` added, e.g. ['--accounts']) and
+/// resolves to {url, stop(), db, dir}.
+export async function startStudio(cli, { db, dir, args = [] } = {}) {
   dir ??= fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-browser-'));
   db ??= path.join(dir, 'lexicon.sqlite');
-  const child = spawn(cli, ['studio', '--db', db, '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  const child = spawn(cli, ['studio', '--db', db, '--port', '0', ...args], { stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '', err = '';
   child.stderr.on('data', d => { err += d; });
   const url = await new Promise((resolve, reject) => {
