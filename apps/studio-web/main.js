@@ -363,7 +363,7 @@ class Studio {
     list.innerHTML = '';
     $('compare-stop').hidden = !this.compare;
     if (!this.compare) {
-      summary.textContent = 'Pick a handshape here, or Compare in the history, to see it over this hand.';
+      summary.textContent = '';
       this.view.setGhost(null, this.left);
       return;
     }

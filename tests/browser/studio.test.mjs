@@ -32,10 +32,15 @@ async function differingFraction(page, a, b) {
   }, [a.toString('base64'), b.toString('base64')]);
 }
 
-// Waits for the frame after the last change, then screenshots the 3D view.
+// Waits for the frame after the last change, then takes the 3D view's
+// pixels: the WebGL canvas itself (its drawing buffer is kept), not the
+// screen, so the panels over the view (camera, Compare) are not in it.
 async function shot(page) {
-  await page.evaluate(() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r))));
-  return page.locator('#canvas-holder canvas').screenshot();
+  const url = await page.evaluate(async () => {
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+    return document.querySelector('#canvas-holder canvas').toDataURL('image/png');
+  });
+  return Buffer.from(url.slice(url.indexOf(',') + 1), 'base64');
 }
 
 // The skinned hand on screen follows the model: for each fingertip landmark

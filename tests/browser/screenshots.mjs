@@ -1,0 +1,49 @@
+// The studio's screenshots in docs/studio.md ("What it looks like"), taken in
+// headless Chromium at 1400x900 from the built binary, one per state a
+// signer meets: the start, a control's explanation, a library search, Compare
+// and a spelled word paused on a letter. Not a test (the browser tests check
+// these states); run it after changing the page:
+//   node tests/browser/screenshots.mjs build/release/apps/handshape/handshape [DIR]
+// DIR defaults to docs/images. JPEG at quality 80: a page is ~100 KB.
+import fs from 'node:fs';
+import path from 'node:path';
+
+import { launchBrowser, openStudio, startStudio } from './browser.mjs';
+
+const [cli, dir = 'docs/images'] = process.argv.slice(2);
+if (!cli) { console.error('usage: node screenshots.mjs CLI [DIR]'); process.exit(2); }
+
+const studio = await startStudio(cli);
+const browser = await launchBrowser();
+const settle = page => page.evaluate(() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r))));
+async function save(page, name) {
+  await settle(page);
+  const file = path.join(dir, `studio-${name}.jpg`);
+  await page.screenshot({ path: `${file}.tmp`, type: 'jpeg', quality: 80 });
+  fs.renameSync(`${file}.tmp`, file);  // never a half-written image in docs/
+  console.log(file);
+}
+try {
+  const page = await openStudio(browser.context, studio.url);
+  await save(page, 'start');
+  await page.focus('#ctl-index-bend');
+  await save(page, 'explain');
+  await page.fill('#library-search', 'v');
+  await save(page, 'search');
+  await page.fill('#library-search', '');
+  await page.selectOption('#compare-with', 'a');
+  await save(page, 'compare');
+  await page.click('#compare-stop');
+  await page.fill('#spell-text', 'hello');
+  await page.click('#spell-play');
+  await page.evaluate(async () => { window.studioNow = await window.studio; });
+  await page.waitForFunction(() => window.studioNow.spelling && !window.studioNow.spelling.playing, null, { timeout: 20000 });
+  const s = await page.evaluate(() => window.studioNow.spelling.letters[1]);  // E, between H and L
+  const fps = await page.evaluate(() => window.studioNow.spelling.fps);
+  await page.locator('#spell-scrub').fill(String(Math.round(((s.hold_start + s.hold_end) / 2) * fps)));
+  await save(page, 'spell');
+} finally {
+  await browser.close();
+  await studio.stop();
+  fs.rmSync(studio.dir, { recursive: true, force: true });
+}
