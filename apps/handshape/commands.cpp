@@ -3,6 +3,7 @@
 #include "handshape/controls/controls.h"
 #include "handshape/core/file_io.h"
 #include "handshape/formats/handshape_json.h"
+#include "handshape/formats/handshape_sequence.h"
 #include "handshape/formats/pose_json.h"
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/model/hand_model.h"
@@ -46,7 +47,10 @@ int runPose(const PoseSettings& settings) {
               << shape.error() << '\n';
     return kExitBadInput;
   }
-  const Side side = settings.side.value_or(shape.value().side);
+  // --hand: the shape for that hand, its orientation mirrored (handshapeForSide).
+  const Handshape posed =
+      handshapeForSide(shape.value(), settings.side.value_or(shape.value().side));
+  const Side side = posed.side;
   Result<HandModel> built = modelFor(settings.size);
   if (!built) {
     std::cerr << "Error: " << built.error() << '\n';
@@ -54,11 +58,10 @@ int runPose(const PoseSettings& settings) {
   }
   const HandModel& model = built.value();
   ClampReport clamps;
-  const JointAngles angles = jointAngles(model, shape.value().controls, &clamps);
+  const JointAngles angles = jointAngles(model, posed.controls, &clamps);
   // The orientation: the file's, or the citation form. Landmarks and bodies
   // stay in the palm frame; the orientation says where that frame points.
-  HandOrientation orientation = shape.value().orientation.value_or(HandOrientation{});
-  if (side != shape.value().side) orientation = mirroredOrientation(orientation);
+  HandOrientation orientation = posed.orientation.value_or(HandOrientation{});
   bool wrist_clamped = false;
   const WristAngles asked = orientation.wrist;
   orientation.wrist = clampWrist(model.limits(), asked, &wrist_clamped);

@@ -197,17 +197,14 @@ int runExport(const ExportSettings& s) {
     seq = std::move(r).value();
     if (Status size = checkAnimationSize(*seq, s.fps); !size)
       return fail(displayName(s.sequence), size.error());
-    if (s.side) {
-      seq->side = *s.side;
-      for (SequenceKey& k : seq->keys) k.handshape.side = *s.side;
-    }
+    if (s.side) seq = sequenceForSide(*seq, *s.side);
     for (std::size_t i = 0; i < seq->keys.size(); ++i)
       warnClamps(model, seq->keys[i].handshape.controls, "keys[" + std::to_string(i) + "] ");
   } else {
     Result<Handshape> r = loadHandshape(s);
     if (!r) return fail(displayName(s.input), r.error());
     shape = std::move(r).value();
-    if (s.side) shape->side = *s.side;
+    if (s.side) shape = handshapeForSide(*shape, *s.side);
     warnClamps(model, shape->controls, "");
   }
 
@@ -219,10 +216,7 @@ int exportSequence(const ExportSettings& s, HandshapeSequence seq) {
   if (!format) return kExitBadInput;
   if (Status size = checkAnimationSize(seq, s.fps); !size)
     return fail("the animation", size.error());
-  if (s.side) {
-    seq.side = *s.side;
-    for (SequenceKey& k : seq.keys) k.handshape.side = *s.side;
-  }
+  if (s.side) seq = sequenceForSide(seq, *s.side);
   return writeExport(s, *format, HandModel::standard(), &seq, nullptr);
 }
 

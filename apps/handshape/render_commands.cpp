@@ -169,8 +169,10 @@ int renderSequence(const RenderSettings& settings) {
     }
     font = std::move(f).value();
   }
-  const HandshapeSequence& s = seq.value();
-  const Side side = settings.image.side.value_or(s.side);
+  // --hand: every key for that hand, orientations mirrored (sequenceForSide).
+  const HandshapeSequence s =
+      sequenceForSide(seq.value(), settings.image.side.value_or(seq.value().side));
+  const Side side = s.side;
   // Frames 0 .. ceil(duration × fps), as export samples a sequence.
   const auto last = static_cast<std::size_t>(std::ceil(s.duration() * settings.fps - 1e-9));
   std::size_t key = 0;
@@ -181,8 +183,7 @@ int renderSequence(const RenderSettings& settings) {
       if (!s.keys[key].reference.empty()) caption = captionOf(s.keys[key].reference);
       ++key;
     }
-    HandOrientation orientation = sampleOrientation(s, t);
-    if (side != s.side) orientation = mirroredOrientation(orientation);
+    const HandOrientation orientation = sampleOrientation(s, t);
     Result<HandshapeRenderer::Output> out =
         renderer.value()->render(sampleControls(HandModel::standard(), s, t), side,
                                  settings.image.view, size, size, {}, orientation);
@@ -262,14 +263,13 @@ int runRender(const RenderSettings& settings) {
     std::cerr << "Error: " << renderer.error() << '\n';
     return kExitBadInput;
   }
-  const Side side = settings.image.side.value_or(shape.value().side);
   // The hand as its orientation holds it (the citation form without one),
   // mirrored for the other hand when --hand overrides the file's.
-  HandOrientation orientation = shape.value().orientation.value_or(HandOrientation{});
-  if (side != shape.value().side) orientation = mirroredOrientation(orientation);
-  Result<HandshapeRenderer::Output> out =
-      renderer.value()->render(shape.value().controls, side, settings.image.view,
-                               settings.image.size, settings.image.size, {}, orientation);
+  const Handshape posed =
+      handshapeForSide(shape.value(), settings.image.side.value_or(shape.value().side));
+  Result<HandshapeRenderer::Output> out = renderer.value()->render(
+      posed.controls, posed.side, settings.image.view, settings.image.size, settings.image.size, {},
+      posed.orientation.value_or(HandOrientation{}));
   if (!out) {
     std::cerr << "Error: " << out.error() << '\n';
     return kExitBadInput;
@@ -280,7 +280,8 @@ int runRender(const RenderSettings& settings) {
     return kExitBadInput;
   }
   if (!settings.landmarks.empty()) {
-    const std::string text = landmarksJson(out.value(), side, settings.image.view).dump(2) + "\n";
+    const std::string text =
+        landmarksJson(out.value(), posed.side, settings.image.view).dump(2) + "\n";
     if (Status s = writeFileAtomic(settings.landmarks, text); !s) {
       std::cerr << "Error writing " << s.error() << '\n';
       return kExitBadInput;
@@ -341,12 +342,10 @@ int runChart(const ChartSettings& settings) {
   }
   std::vector<ChartCell> cells;
   for (const auto& [id, shape] : shapes) {
-    const Side side = settings.image.side.value_or(shape.side);
-    HandOrientation orientation = shape.orientation.value_or(HandOrientation{});
-    if (side != shape.side) orientation = mirroredOrientation(orientation);
-    Result<HandshapeRenderer::Output> out =
-        renderer.value()->render(shape.controls, side, settings.image.view, settings.image.size,
-                                 settings.image.size, {}, orientation);
+    const Handshape posed = handshapeForSide(shape, settings.image.side.value_or(shape.side));
+    Result<HandshapeRenderer::Output> out = renderer.value()->render(
+        posed.controls, posed.side, settings.image.view, settings.image.size, settings.image.size,
+        {}, posed.orientation.value_or(HandOrientation{}));
     if (!out) {
       std::cerr << "Error: " << id << ": " << out.error() << '\n';
       return kExitBadInput;

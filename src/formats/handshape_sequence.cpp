@@ -122,6 +122,25 @@ std::string_view name(Interpolation interpolation) {
   HANDSHAPE_ASSERT(false, "unknown Interpolation");
 }
 
+Handshape handshapeForSide(const Handshape& handshape, Side side) {
+  Handshape out = handshape;
+  if (side != handshape.side && out.orientation)
+    out.orientation = mirroredOrientation(*out.orientation);
+  out.side = side;
+  return out;
+}
+
+HandshapeSequence sequenceForSide(const HandshapeSequence& sequence, Side side) {
+  HandshapeSequence out = sequence;
+  // Keys carry the sequence's side (readKey), so the sequence's decides.
+  for (SequenceKey& k : out.keys) {
+    k.handshape.side = sequence.side;
+    k.handshape = handshapeForSide(k.handshape, side);
+  }
+  out.side = side;
+  return out;
+}
+
 Result<HandshapeSequence> handshapeSequenceFromJson(const json& value,
                                                     const HandshapeResolver& resolver) {
   if (!value.is_object())

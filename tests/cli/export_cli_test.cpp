@@ -4,11 +4,13 @@
 #include "handshape/formats/bvh.h"
 #include "handshape/formats/landmarks.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "support/run_command.h"
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace handshape {
@@ -19,6 +21,36 @@ using testing::shellQuote;
 
 const std::string kCli = HANDSHAPE_CLI;
 const std::string kSample = std::string(HANDSHAPE_SAMPLES_DIR) + "/letter_d.json";
+
+// The world rotation of the glTF node `name`: its rotation composed with its
+// ancestors' (a node without a rotation is the identity).
+Eigen::Matrix3d worldRotation(const nlohmann::json& gltf, const std::string& name) {
+  const auto& nodes = gltf["nodes"];
+  auto local = [&](std::size_t i) -> Eigen::Matrix3d {
+    if (!nodes[i].contains("rotation")) return Eigen::Matrix3d::Identity();
+    const auto& q = nodes[i]["rotation"];  // x, y, z, w
+    return Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                              q[2].get<double>())
+        .normalized()
+        .toRotationMatrix();
+  };
+  std::optional<std::size_t> node;
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].value("name", "") == name) node = i;
+  if (!node) return Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d r = local(*node);
+  for (bool found = true; found;) {
+    found = false;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      for (const auto& child : nodes[i].value("children", nlohmann::json::array()))
+        if (child.get<std::size_t>() == *node) {
+          r = local(i) * r;
+          node = i;
+          found = true;
+        }
+  }
+  return r;
+}
 
 class ExportCli : public ::testing::Test {
  protected:
@@ -67,6 +99,28 @@ TEST_F(ExportCli, GlbAndGltfFromAHandshapeFile) {
                                shellQuote(path("bare.gltf")));
   ASSERT_EQ(bare.exit_code, 0) << bare.err;
   EXPECT_FALSE(nlohmann::json::parse(read("bare.gltf")).contains("meshes"));
+}
+
+// --hand for the other hand mirrors the orientation (handshapeForSide), as
+// pose and render do: a left-handed signer's H points to the other side.
+TEST_F(ExportCli, OtherHandMirrorsTheOrientation) {
+  for (const char* hand : {"right", "left"}) {
+    const auto r = runCommand(kCli + " export h --no-mesh --hand " + hand + " -o " +
+                              shellQuote(path(std::string(hand) + ".gltf")));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const Eigen::Matrix3d right = worldRotation(nlohmann::json::parse(read("right.gltf")), "palm");
+  const Eigen::Matrix3d left = worldRotation(nlohmann::json::parse(read("left.gltf")), "palm");
+  // The palm's z (the fingers) is the file's y; H's point across the body.
+  const Eigen::Vector3d right_fingers = right.col(1), left_fingers = left.col(1);
+  constexpr double kTolerance = 1e-6;
+  EXPECT_GT(std::abs(right_fingers.x()), 0.5) << right_fingers.transpose();
+  EXPECT_NEAR(left_fingers.x(), -right_fingers.x(), kTolerance);
+  EXPECT_NEAR(left_fingers.y(), right_fingers.y(), kTolerance);
+  EXPECT_NEAR(left_fingers.z(), right_fingers.z(), kTolerance);
+  // And the palm's x (out of the palm) is the file's z.
+  EXPECT_NEAR(left.col(2).x(), -right.col(2).x(), kTolerance);
+  EXPECT_NEAR(left.col(2).z(), right.col(2).z(), kTolerance);
 }
 
 TEST_F(ExportCli, LandmarksAreThePosesLandmarksInMetres) {

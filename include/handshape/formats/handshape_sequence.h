@@ -70,9 +70,20 @@ struct HandshapeSequence {
   double duration() const { return keys.empty() ? 0.0 : keys.back().time; }
 };
 
+/// `handshape` as posed for `side`: the same shape (a left hand mirrors its
+/// landmarks in the palm frame, docs/conventions.md, "Left hand"), and its
+/// orientation, when it has one, mirrored for the other hand
+/// (mirroredOrientation) when `side` differs from the handshape's own. The
+/// one rule every command that overrides the hand (--hand) follows.
+Handshape handshapeForSide(const Handshape& handshape, Side side);
+
 /// Resolves a handshape name ("a", "bent_v") to a handshape, or an Error
 /// naming why not. The handshape library provides one; the CLI connects it.
 using HandshapeResolver = std::function<Result<Handshape>(std::string_view name)>;
+
+/// `sequence` as posed for `side`: every key's handshape through
+/// handshapeForSide from the sequence's side.
+HandshapeSequence sequenceForSide(const HandshapeSequence& sequence, Side side);
 
 /// Parses sequence JSON. A key that names a handshape needs `resolver`; with
 /// none, the error says so. Errors name the key: "keys[3].time: ...".

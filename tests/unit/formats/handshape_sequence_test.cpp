@@ -373,5 +373,41 @@ TEST(HandshapeSequence, OrientationIsSlerpedBetweenKeys) {
   EXPECT_TRUE(sampleOrientation(seq, 0.9).isCitation());
 }
 
+TEST(HandshapeForSide, MirrorsTheOrientationOnlyForTheOtherHand) {
+  Handshape h;
+  h.controls.finger(Finger::Index).bend = 40;
+  h.orientation = makeOrientation(Vec3(1, 0, 1), Vec3::UnitY(), {.flexion = 20}).value();
+  const Handshape same = handshapeForSide(h, Side::Right);
+  EXPECT_EQ(same.orientation, h.orientation);
+  const Handshape left = handshapeForSide(h, Side::Left);
+  EXPECT_EQ(left.side, Side::Left);
+  EXPECT_EQ(left.controls, h.controls);
+  ASSERT_TRUE(left.orientation.has_value());
+  EXPECT_EQ(*left.orientation, mirroredOrientation(*h.orientation));
+  EXPECT_EQ(left.orientation->wrist, h.orientation->wrist)
+      << "the wrist's angles are the hand's own";
+  // Back again: mirroring twice is the identity.
+  EXPECT_EQ(handshapeForSide(left, Side::Right).orientation, h.orientation);
+  // Without an orientation (the citation form, symmetric) nothing to mirror.
+  h.orientation.reset();
+  EXPECT_FALSE(handshapeForSide(h, Side::Left).orientation.has_value());
+}
+
+TEST(HandshapeForSide, ASequenceMirrorsEveryKeyAndItsSamples) {
+  HandshapeSequence seq;
+  seq.keys.resize(2);
+  seq.keys[1].time = 1;
+  seq.keys[1].handshape.orientation = makeOrientation(Vec3::UnitX(), Vec3::UnitZ()).value();
+  const HandshapeSequence left = sequenceForSide(seq, Side::Left);
+  EXPECT_EQ(left.side, Side::Left);
+  for (const SequenceKey& k : left.keys) EXPECT_EQ(k.handshape.side, Side::Left);
+  for (double t : {0.0, 0.3, 0.5, 1.0}) {
+    const HandOrientation expected = mirroredOrientation(sampleOrientation(seq, t));
+    const HandOrientation got = sampleOrientation(left, t);
+    EXPECT_TRUE(got.fingers.isApprox(expected.fingers, 1e-12)) << t;
+    EXPECT_TRUE(got.palm.isApprox(expected.palm, 1e-12)) << t;
+  }
+}
+
 }  // namespace
 }  // namespace handshape
