@@ -30,8 +30,15 @@ enum class EulerOrder { ZYX, YXZ };
 // Y Z X 85° (near gimbal lock) at full spread. (With the earlier rest twist of
 // -90°, Y Z X was the order that stayed within 45°.) Fingers: Z Y X = spread,
 // twist, bend, the middle being the small twist (q_i ± 10°).
+// The palm relative to the forearm: Y X Z too, since forearmFromPalm =
+// R_z(-pronation) R_y(flexion) R_x(-deviation) in the palm's axes is
+// R_Y(-pronation) R_X(flexion) R_Z(-deviation) in the file's (palm z = file
+// Y, palm y = file X, palm x = file Z): the three channels are the wrist's
+// angles themselves (a left hand's pronation and deviation change sign, the
+// mirror S R S), and the middle one, flexion, stays within its 80° range.
 EulerOrder orderOf(Body b) {
-  return (b == Body::ThumbMetacarpal || b == Body::ThumbProximal || b == Body::ThumbDistal)
+  return (b == Body::Palm || b == Body::ThumbMetacarpal || b == Body::ThumbProximal ||
+          b == Body::ThumbDistal)
              ? EulerOrder::YXZ
              : EulerOrder::ZYX;
 }
@@ -163,6 +170,11 @@ std::array<std::string, kBodyCount> bvhJointNames(BvhNaming naming, Side side) {
   return names;
 }
 
+std::string bvhForearmName(BvhNaming naming, Side side) {
+  if (naming == BvhNaming::Model) return "forearm";
+  return side == Side::Right ? "RightForeArm" : "LeftForeArm";
+}
+
 std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose> poses,
                      double frame_time, const BvhSettings& settings) {
   HANDSHAPE_ASSERT(!poses.empty(), "a BVH needs at least one frame");
@@ -183,7 +195,18 @@ std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose
   out += "HIERARCHY\n";
   // Bodies are stored parents first with each chain contiguous, so Body order
   // is the depth-first order BVH declares joints (and motion values) in.
-  std::vector<int> open;  // bodies whose block is open, innermost last
+  // The forearm is the ROOT (docs/file_formats.md, "BVH"): its origin is the
+  // wrist's centre, the palm's, so the palm's OFFSET is zero.
+  out += "ROOT " + bvhForearmName(settings.naming, side) + "\n{\n";
+  w.indent(1);
+  out += "OFFSET";
+  w.vec(Vec3::Zero());
+  out += "\n";
+  w.indent(1);
+  out += "CHANNELS 6 Xposition Yposition Zposition";
+  for (BvhChannel c : channelsOf(EulerOrder::ZYX)) out += " " + std::string(channelName(c));
+  out += "\n";
+  std::vector<int> open{-1};  // bodies whose block is open, innermost last; -1 the forearm
   for (int b = 0; b < kBodyCount; ++b) {
     const int parent = kBodyParents[static_cast<std::size_t>(b)];
     while (!open.empty() && open.back() != parent) {
@@ -193,7 +216,7 @@ std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose
     }
     const int depth = static_cast<int>(open.size());
     w.indent(depth);
-    out += (b == 0 ? "ROOT " : "JOINT ") + names[static_cast<std::size_t>(b)] + "\n";
+    out += "JOINT " + names[static_cast<std::size_t>(b)] + "\n";
     w.indent(depth);
     out += "{\n";
     w.indent(depth + 1);
@@ -201,8 +224,8 @@ std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose
     w.vec(b == 0 ? Vec3::Zero() : Vec3(a * offsets.joint[static_cast<std::size_t>(b)] * scale));
     out += "\n";
     w.indent(depth + 1);
-    out += b == 0 ? "CHANNELS 6 Xposition Yposition Zposition" : "CHANNELS 3";
-    for (BvhChannel c : channelsOf(b == 0 ? EulerOrder::ZYX : orderOf(static_cast<Body>(b))))
+    out += "CHANNELS 3";
+    for (BvhChannel c : channelsOf(orderOf(static_cast<Body>(b))))
       out += " " + std::string(channelName(c));
     out += "\n";
     open.push_back(b);
@@ -228,7 +251,8 @@ std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose
   out += "MOTION\nFrames: " + std::to_string(poses.size()) + "\nFrame Time: ";
   w.number(frame_time);
   out += "\n";
-  std::array<Vec3, kBodyCount> previous{};
+  // Channel sets in file order: the forearm, then the bodies.
+  std::array<Vec3, kBodyCount + 1> previous{};
   for (std::size_t f = 0; f < poses.size(); ++f) {
     const HandPose& pose = poses[f];
     // The hierarchy is fixed: every pose must be of this model and side.
@@ -236,32 +260,40 @@ std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose
     for (std::size_t b = 1; b < o.joint.size(); ++b)
       HANDSHAPE_ASSERT((o.joint[b] - offsets.joint[b]).norm() < 1e-6,
                        "poses must come from this model and side");
-    for (int b = 0; b < kBodyCount; ++b) {
-      const auto bi = static_cast<std::size_t>(b);
-      const Transform& body = pose.bodies[bi];
-      Mat3 relative = body.rotation;
-      if (b == 0) {
-        const Vec3 p = a * body.translation * scale;
-        for (int k = 0; k < 3; ++k) {
-          w.number(p[k]);
-          out += ' ';
-        }
-      } else {
-        relative = pose.bodies[static_cast<std::size_t>(kBodyParents[bi])].rotation.transpose() *
-                   body.rotation;
+    {
+      const Vec3 p = a * pose.forearm.translation * scale;
+      for (int k = 0; k < 3; ++k) {
+        w.number(p[k]);
+        out += ' ';
       }
-      Vec3 angles = decompose(a * relative * a.transpose(),
-                              b == 0 ? EulerOrder::ZYX : orderOf(static_cast<Body>(b)));
+    }
+    // j = 0: the forearm (its world rotation); j = 1 + b: body b relative to
+    // its parent, the palm's to the forearm (the wrist, Y X Z = the forearm
+    // rotation, flexion, deviation: see orderOf).
+    for (int j = 0; j <= kBodyCount; ++j) {
+      const auto ji = static_cast<std::size_t>(j);
+      Mat3 relative = pose.forearm.rotation;
+      EulerOrder order = EulerOrder::ZYX;
+      if (j > 0) {
+        const auto bi = ji - 1;
+        const int parent = kBodyParents[bi];
+        const Mat3& parent_rotation = parent < 0
+                                          ? pose.forearm.rotation
+                                          : pose.bodies[static_cast<std::size_t>(parent)].rotation;
+        relative = parent_rotation.transpose() * pose.bodies[bi].rotation;
+        order = orderOf(static_cast<Body>(bi));
+      }
+      Vec3 angles = decompose(a * relative * a.transpose(), order);
       angles *= kRadToDeg;
       // Keep each channel within 180° of the previous frame so that readers
       // interpolating the values never spin the long way round.
       if (f > 0)
         for (int k = 0; k < 3; ++k)
-          angles[k] -= 360.0 * std::round((angles[k] - previous[bi][k]) / 360.0);
-      previous[bi] = angles;
+          angles[k] -= 360.0 * std::round((angles[k] - previous[ji][k]) / 360.0);
+      previous[ji] = angles;
       for (int k = 0; k < 3; ++k) {
         w.number(angles[k]);
-        out += (b == kBodyCount - 1 && k == 2) ? '\n' : ' ';
+        out += (j == kBodyCount && k == 2) ? '\n' : ' ';
       }
     }
   }
@@ -271,10 +303,11 @@ std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose
 std::string bvhFromHandshape(const HandModel& model, const Handshape& handshape,
                              const BvhSettings& settings) {
   HandPose pose;
-  // Held as its orientation says: the root joint's rotation carries it.
-  poseFromControls(model, handshape.controls, pose, nullptr,
-                   {.side = handshape.side,
-                    .root = orientationRoot(handshape.orientation.value_or(HandOrientation{}))});
+  // Held as its orientation says: the forearm (the root joint) and the wrist
+  // carry it.
+  poseFromControls(
+      model, handshape.controls, pose, nullptr,
+      heldPoseOptions(model, handshape.side, handshape.orientation.value_or(HandOrientation{})));
   return writeBvh(model, handshape.side, std::span<const HandPose>(&pose, 1), 1.0 / 30.0, settings);
 }
 
@@ -285,10 +318,10 @@ std::string bvhFromSequence(const HandModel& model, const HandshapeSequence& seq
   std::vector<HandPose> poses(last + 1);
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const double t = static_cast<double>(i) / fps;
-    // The root joint turns with the keys' orientations (sampleOrientation).
-    poseFromControls(
-        model, sampleControls(model, sequence, t), poses[i], nullptr,
-        {.side = sequence.side, .root = orientationRoot(sampleOrientation(sequence, t))});
+    // The forearm turns with the keys' orientations (sampleOrientation), the
+    // palm with the wrist's angles.
+    poseFromControls(model, sampleControls(model, sequence, t), poses[i], nullptr,
+                     heldPoseOptions(model, sequence.side, sampleOrientation(sequence, t)));
   }
   return writeBvh(model, sequence.side, poses, 1.0 / fps, settings);
 }

@@ -43,30 +43,47 @@ FileTransform toFile(const Transform& t) {
   return {a * t.rotation * a.transpose(), a * t.translation * kMetresPerMm};
 }
 
-// Node-local TRS of every body: the joint centre in the parent's frame and
-// the rotation relative to the parent (file axes, metres).
+// Nodes: 0..15 the bodies (Body order), 16..20 the fingertips, then the
+// forearm, the scene root and the palm's parent (docs/file_formats.md, "glTF"),
+// then the mesh node if there is a mesh.
+constexpr std::size_t kForearmNode = kBodyCount + kTips.size();
+// The forearm's slot in LocalPose, after the 16 bodies.
+constexpr std::size_t kForearmSlot = kBodyCount;
+constexpr std::size_t kAnimatedNodes = kBodyCount + 1;
+
+int nodeOfSlot(std::size_t slot) {
+  return static_cast<int>(slot == kForearmSlot ? kForearmNode : slot);
+}
+
+Quat unitQuat(const Mat3& r) {
+  Quat q(r);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  return q;
+}
+
+// Node-local TRS of every body and of the forearm: the joint centre in the
+// parent's frame and the rotation relative to the parent (file axes,
+// metres). The palm's parent is the forearm, so its rotation is the wrist's
+// (forearmFromPalm); the forearm's is its world transform.
 struct LocalPose {
-  std::array<Quat, kBodyCount> rotation;
-  std::array<Vec3, kBodyCount> translation;
+  std::array<Quat, kAnimatedNodes> rotation;
+  std::array<Vec3, kAnimatedNodes> translation;
 };
 
 LocalPose localPose(const HandPose& pose) {
   LocalPose out;
+  const FileTransform forearm = toFile(pose.forearm);
   for (std::size_t b = 0; b < kBodyCount; ++b) {
     const FileTransform child = toFile(pose.bodies[b]);
-    Mat3 r = child.rotation;
-    Vec3 t = child.translation;
-    if (kBodyParents[b] >= 0) {
-      const FileTransform parent = toFile(pose.bodies[static_cast<std::size_t>(kBodyParents[b])]);
-      r = parent.rotation.transpose() * child.rotation;
-      t = parent.rotation.transpose() * (child.translation - parent.translation);
-    }
-    Quat q(r);
-    q.normalize();
-    if (q.w() < 0) q.coeffs() *= -1.0;
-    out.rotation[b] = q;
-    out.translation[b] = t;
+    const FileTransform parent =
+        kBodyParents[b] >= 0 ? toFile(pose.bodies[static_cast<std::size_t>(kBodyParents[b])])
+                             : forearm;
+    out.rotation[b] = unitQuat(parent.rotation.transpose() * child.rotation);
+    out.translation[b] = parent.rotation.transpose() * (child.translation - parent.translation);
   }
+  out.rotation[kForearmSlot] = unitQuat(forearm.rotation);
+  out.translation[kForearmSlot] = forearm.translation;
   return out;
 }
 
@@ -116,8 +133,8 @@ class Builder {
 std::vector<double> toVector(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
 std::vector<double> toVector(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-// Nodes 0..15 are the joints (Body order), 16..20 the fingertips, and the
-// mesh node follows if there is a mesh.
+// The nodes 0..15 (joints), 16..20 (fingertips) and the forearm
+// (kForearmNode); the mesh node follows if there is a mesh.
 void addNodes(Builder& b, const HandPose& pose) {
   const LocalPose local = localPose(pose);
   for (std::size_t i = 0; i < kBodyCount; ++i) {
@@ -140,6 +157,14 @@ void addNodes(Builder& b, const HandPose& pose) {
     b.model.nodes.push_back(n);
     b.model.nodes[distal].children.push_back(static_cast<int>(b.model.nodes.size()) - 1);
   }
+  tinygltf::Node forearm;
+  forearm.name = "forearm";
+  forearm.rotation = toVector(local.rotation[kForearmSlot]);
+  if (!local.translation[kForearmSlot].isZero(0.0))
+    forearm.translation = toVector(local.translation[kForearmSlot]);
+  forearm.children.push_back(0);
+  HANDSHAPE_ASSERT(b.model.nodes.size() == kForearmNode, "the forearm follows the fingertips");
+  b.model.nodes.push_back(forearm);
 }
 
 SkinnedMesh mirroredMesh(const SkinnedMesh& mesh) {
@@ -235,11 +260,12 @@ void addSkinnedMesh(Builder& b, const SkinnedMesh& mesh, const HandPose& bind,
   b.model.meshes.push_back(m);
 
   // Inverse bind matrices: the inverse of each joint's bind world transform,
-  // column-major.
+  // column-major; the 16 bodies, then the forearm (no vertex is bound to it:
+  // SkinnedMesh's joints are bodies, and the forearm stub follows the palm).
   std::vector<float> ibm;
-  ibm.reserve(16 * kBodyCount);
-  for (std::size_t j = 0; j < kBodyCount; ++j) {
-    const FileTransform g = toFile(bind.bodies[j]);
+  ibm.reserve(16 * kAnimatedNodes);
+  for (std::size_t j = 0; j < kAnimatedNodes; ++j) {
+    const FileTransform g = toFile(j == kForearmSlot ? bind.forearm : bind.bodies[j]);
     Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
     inv.topLeftCorner<3, 3>() = g.rotation.transpose();
     inv.topRightCorner<3, 1>() = -g.rotation.transpose() * g.translation;
@@ -249,9 +275,9 @@ void addSkinnedMesh(Builder& b, const SkinnedMesh& mesh, const HandPose& bind,
   tinygltf::Skin skin;
   skin.name = "hand_skin";
   skin.inverseBindMatrices =
-      b.accessor(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, kBodyCount, 0);
-  skin.skeleton = 0;
-  for (int j = 0; j < kBodyCount; ++j) skin.joints.push_back(j);
+      b.accessor(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, kAnimatedNodes, 0);
+  skin.skeleton = static_cast<int>(kForearmNode);
+  for (std::size_t j = 0; j < kAnimatedNodes; ++j) skin.joints.push_back(nodeOfSlot(j));
   b.model.skins.push_back(skin);
 
   tinygltf::Node node;
@@ -264,7 +290,7 @@ void addSkinnedMesh(Builder& b, const SkinnedMesh& mesh, const HandPose& bind,
 Result<GltfFile> finish(Builder& b, bool has_mesh, const GltfSettings& settings) {
   tinygltf::Scene scene;
   scene.name = "hand";
-  scene.nodes.push_back(0);
+  scene.nodes.push_back(static_cast<int>(kForearmNode));
   if (has_mesh) scene.nodes.push_back(static_cast<int>(b.model.nodes.size()) - 1);
   b.model.scenes.push_back(scene);
   b.model.defaultScene = 0;
@@ -341,9 +367,9 @@ Result<GltfFile> gltfFromHandshape(const HandModel& model, const Handshape& hand
   if (Status s = checkSettings(settings); !s) return Error{s.error()};
   HandPose pose;
   // Held as its orientation says (the citation form without one).
-  poseFromControls(model, handshape.controls, pose, nullptr,
-                   {.side = handshape.side,
-                    .root = orientationRoot(handshape.orientation.value_or(HandOrientation{}))});
+  poseFromControls(
+      model, handshape.controls, pose, nullptr,
+      heldPoseOptions(model, handshape.side, handshape.orientation.value_or(HandOrientation{})));
   Builder b;
   addNodes(b, pose);
   if (mesh != nullptr) {
@@ -371,8 +397,7 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
   HandPose pose;
   // The root turns with the keys' orientations (sampleOrientation).
   const auto options = [&](double t) {
-    return PoseOptions{.side = sequence.side,
-                       .root = orientationRoot(sampleOrientation(sequence, t))};
+    return heldPoseOptions(model, sequence.side, sampleOrientation(sequence, t));
   };
   for (double t : times) {
     poseFromControls(model, sampleControls(model, sequence, t), pose, nullptr, options(t));
@@ -402,7 +427,7 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
   const int input_accessor =
       b.accessor(input, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, input.size(), 0,
                  {static_cast<double>(input.front())}, {static_cast<double>(input.back())});
-  for (std::size_t j = 0; j < kBodyCount; ++j) {
+  for (std::size_t j = 0; j < kAnimatedNodes; ++j) {
     std::vector<float> output;
     output.reserve(4 * samples.size());
     Quat previous = samples.front().rotation[j];
@@ -421,7 +446,7 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
     anim.samplers.push_back(sampler);
     tinygltf::AnimationChannel channel;
     channel.sampler = static_cast<int>(anim.samplers.size()) - 1;
-    channel.target_node = static_cast<int>(j);
+    channel.target_node = nodeOfSlot(j);
     channel.target_path = "rotation";
     anim.channels.push_back(channel);
   }

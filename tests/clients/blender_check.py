@@ -106,7 +106,7 @@ for e in expected["files"]:
         failures += 1
         continue
     scale = 1.0 if e["kind"] == "gltf" else 0.01  # BVH: centimetres in the file
-    if len(arm.data.bones) != 16:
+    if len(arm.data.bones) != 17:  # the 16 bodies and the forearm
         problems.append(f"{len(arm.data.bones)} bones")
     mesh = next((o for o in bpy.data.objects if o.type == "MESH"), None)
     if "vertices" in e and mesh is None:

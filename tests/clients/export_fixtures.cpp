@@ -114,18 +114,22 @@ std::vector<Vec3> skin(const SkinnedMesh& mesh, const HandPose& bind, const Hand
   return out;
 }
 
+// `orientation` holds the hand (and places the forearm behind it) as the
+// exporters do (heldPoseOptions); the default is the citation form.
 json expectedFor(const HandModel& model, const std::vector<HandshapeControls>& controls,
-                 const std::vector<double>& times, Side side, double scale,
-                 const SkinnedMesh* mesh) {
+                 const std::vector<double>& times, Side side, double scale, const SkinnedMesh* mesh,
+                 const HandOrientation& orientation = {}) {
   const Mat3 a = palmToYUp();
   HandPose bind;
   poseFromControls(model, HandshapeControls{}, bind, nullptr, {.side = side});
   json bones = json::object(), tips = json::object(), vertices = json::array();
   for (std::size_t b = 0; b < kBodyCount; ++b) bones[std::string(kBodyNames[b])] = json::array();
+  bones["forearm"] = json::array();
   for (const char* t : kTipNames) tips[t] = json::array();
   for (const HandshapeControls& c : controls) {
     HandPose pose;
-    poseFromControls(model, c, pose, nullptr, {.side = side});
+    poseFromControls(model, c, pose, nullptr, heldPoseOptions(model, side, orientation));
+    bones["forearm"].push_back(vec(a * pose.forearm.translation * scale));
     for (std::size_t b = 0; b < kBodyCount; ++b)
       bones[std::string(kBodyNames[b])].push_back(vec(a * pose.bodies[b].translation * scale));
     for (std::size_t t = 0; t < kTips.size(); ++t)
@@ -171,6 +175,27 @@ int run(const std::filesystem::path& dir) {
       ok = write(dir / file, g.value().bytes) && ok;
       const SkinnedMesh bound = meshFor(boxes, side);
       json e = expectedFor(model, {d.controls}, {0.0}, side, 1e-3, &bound);
+      e["file"] = file;
+      e["kind"] = "gltf";
+      e["animated"] = false;
+      files.push_back(e);
+    }
+    // Held in an orientation with a bent wrist: the forearm node turns, the
+    // palm's rotation is the wrist's.
+    {
+      Handshape held = d;
+      held.orientation = makeOrientation(Vec3(1, 0, 1), Vec3::UnitY(),
+                                         {.flexion = 40, .deviation = -15, .forearm_rotation = 60})
+                             .value();
+      const std::string file = "d_wrist_" + s + ".glb";
+      Result<GltfFile> g = gltfFromHandshape(model, held, &boxes);
+      if (!g) {
+        std::cerr << file << ": " << g.error() << '\n';
+        return 1;
+      }
+      ok = write(dir / file, g.value().bytes) && ok;
+      const SkinnedMesh bound = meshFor(boxes, side);
+      json e = expectedFor(model, {d.controls}, {0.0}, side, 1e-3, &bound, *held.orientation);
       e["file"] = file;
       e["kind"] = "gltf";
       e["animated"] = false;

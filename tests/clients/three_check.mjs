@@ -42,13 +42,14 @@ for (const e of expected.files.filter((f) => f.kind === 'gltf')) {
   gltf.scene.traverse((o) => { nodes[o.name] = o; });
   const problems = [];
   if (e.vertices && !skinned) problems.push('no SkinnedMesh');
-  if (skinned && skinned.skeleton.bones.length !== 16)
-    problems.push(`${skinned.skeleton.bones.length} bones, expected 16`);
+  // The 16 bodies and the forearm.
+  if (skinned && skinned.skeleton.bones.length !== 17)
+    problems.push(`${skinned.skeleton.bones.length} bones, expected 17`);
   let mixer = null, clip = null;
   if (e.animated) {
     if (gltf.animations.length !== 1) problems.push(`${gltf.animations.length} animations`);
     clip = gltf.animations[0];
-    if (clip.tracks.length !== 16) problems.push(`${clip.tracks.length} tracks, expected 16`);
+    if (clip.tracks.length !== 17) problems.push(`${clip.tracks.length} tracks, expected 17`);
     mixer = new THREE.AnimationMixer(gltf.scene);
     const action = mixer.clipAction(clip);
     action.setLoop(THREE.LoopOnce);

@@ -17,6 +17,8 @@
 
 #include "handshape/controls/orientation.h"
 #include "handshape/core/math.h"
+#include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/model/hand_model.h"
 
 namespace handshape {
 
@@ -36,6 +38,16 @@ inline Mat3 palmToYUp() {
 /// docs/conventions.md, "Orientation"). Identity for the citation form.
 inline Transform orientationRoot(const HandOrientation& orientation) {
   return {palmToYUp().transpose() * orientation.signerFromPalm(), Vec3::Zero()};
+}
+
+/// The pose options of a hand held as `orientation` says, for the exporters:
+/// the root of orientationRoot and the wrist's angles clamped to the model's
+/// ranges (clampWrist), which place HandPose::forearm behind the palm.
+inline PoseOptions heldPoseOptions(const HandModel& model, Side side,
+                                   const HandOrientation& orientation) {
+  return {.side = side,
+          .root = orientationRoot(orientation),
+          .wrist = clampWrist(model.limits(), orientation.wrist)};
 }
 
 }  // namespace handshape

@@ -2,8 +2,10 @@
 // Biovision BVH: the hand's skeleton and motion for animation packages
 // (docs/file_formats.md, "BVH").
 //
-// The writer emits one joint per body (palm = ROOT), an End Site at each
-// fingertip, and one motion line per frame. BVH has no rest rotations, only
+// The writer emits the forearm as the ROOT (its origin the wrist's centre,
+// docs/conventions.md, "Wrist and forearm"), one joint per body below it (the
+// palm's rotation is the wrist's), an End Site at each fingertip, and one
+// motion line per frame. BVH has no rest rotations, only
 // translational OFFSETs, so every body's rest rotation (the fingers' radiation
 // and convergence twist q_i, §3.1; the thumb's rest twist, docs/model.md) is
 // baked into each frame's rotation channels: a channel set is the body's whole
@@ -18,8 +20,9 @@
 // Channel orders are chosen per joint so that the middle Euler angle stays
 // far from ±90° over the whole range of motion (no gimbal lock): fingers
 // Z Y X (spread, twist, bend: the middle angle is the small twist), thumb
-// Y Z X (the metacarpal's middle angle is bounded by 45° for the CMC's
-// ranges), root Z Y X.
+// Y X Z (the metacarpal's middle angle stays within 40° over the CMC's
+// ranges), the palm (the wrist) Y X Z = forearm rotation, flexion,
+// deviation, the forearm (root) Z Y X.
 
 #include "handshape/core/math.h"
 #include "handshape/core/result.h"
@@ -56,8 +59,13 @@ struct BvhSettings {
 /// The joint names used for `naming` and `side`, in Body order.
 std::array<std::string, kBodyCount> bvhJointNames(BvhNaming naming, Side side);
 
+/// The forearm's joint name, the file's ROOT: "forearm", or Mixamo's
+/// RightForeArm / LeftForeArm.
+std::string bvhForearmName(BvhNaming naming, Side side);
+
 /// Writes a BVH of `poses` (each from forwardKinematics with `side`; the
-/// palm's own transform, identity by default, goes into the root channels).
+/// forearm's transform, HandPose::forearm, goes into the root channels and
+/// the palm's relative to it into the palm's).
 /// The hierarchy is the model's (offsets from its geometry). `frame_time` in
 /// seconds, > 0. Asserts at least one pose and valid settings.
 std::string writeBvh(const HandModel& model, Side side, std::span<const HandPose> poses,

@@ -53,7 +53,7 @@ void expectRoundTrip(Side side) {
   const std::string text = bvhFromSequence(model, seq, 30);
   Result<BvhClip> clip = parseBvh(text);
   ASSERT_TRUE(clip.ok()) << clip.error();
-  ASSERT_EQ(clip.value().joints.size(), 16u);
+  ASSERT_EQ(clip.value().joints.size(), 17u);  // the forearm and the 16 bodies
   ASSERT_EQ(clip.value().frames.size(), 31u);
   EXPECT_NEAR(clip.value().frame_time, 1.0 / 30, 1e-6);
   const Mat3 a = palmToYUp();
@@ -65,8 +65,10 @@ void expectRoundTrip(Side side) {
     const BvhPositions p = bvhPositions(clip.value(), f);
     for (std::size_t b = 0; b < 16; ++b) {
       const Vec3 expected = a * pose.bodies[b].translation * 0.1;
-      worst = std::max(worst, (p.joints[b] - expected).norm());
+      worst = std::max(worst, (p.joints[1 + b] - expected).norm());
     }
+    // The forearm's origin is the wrist's centre, the palm's.
+    worst = std::max(worst, p.joints[0].norm());
     ASSERT_EQ(p.end_sites.size(), 5u);
     const std::array<Landmark, 5> tips = {Landmark::ThumbTip, Landmark::IndexTip,
                                           Landmark::MiddleTip, Landmark::RingTip,
@@ -99,6 +101,40 @@ TEST(Bvh, AnOrientedHandshapeIsHeldByTheRootRotation) {
   }
 }
 
+// The forearm is the root; the palm's three channels (Y X Z) are the wrist's
+// angles (docs/file_formats.md, "BVH"): -pronation, flexion, -deviation for
+// a right hand, the signs of the first and last flipped for a left one. The
+// hand keeps its orientation: the palm's world frame is the same with any
+// wrist, the forearm turns behind it.
+TEST(Bvh, ThePalmsChannelsAreTheWristAngles) {
+  const HandModel& model = HandModel::standard();
+  const WristAngles wrist{.flexion = 35, .deviation = -12, .forearm_rotation = 50};
+  for (Side side : {Side::Right, Side::Left}) {
+    Handshape h;
+    h.side = side;
+    h.orientation = makeOrientation(Vec3::UnitX(), -Vec3::UnitZ(), wrist).value();
+    Handshape straight = h;
+    straight.orientation->wrist = {};
+    Result<BvhClip> clip = parseBvh(bvhFromHandshape(model, h));
+    Result<BvhClip> plain = parseBvh(bvhFromHandshape(model, straight));
+    ASSERT_TRUE(clip.ok() && plain.ok());
+    const std::vector<double>& v = clip.value().frames[0];
+    const double sign = side == Side::Right ? 1.0 : -1.0;
+    constexpr double kPrintedDeg = 1e-5;
+    EXPECT_NEAR(v[6], -sign * wrist.forearm_rotation, kPrintedDeg);
+    EXPECT_NEAR(v[7], wrist.flexion, kPrintedDeg);
+    EXPECT_NEAR(v[8], -sign * wrist.deviation, kPrintedDeg);
+    const BvhPositions p = bvhPositions(clip.value(), 0), q = bvhPositions(plain.value(), 0);
+    for (std::size_t t = 0; t < p.end_sites.size(); ++t)
+      EXPECT_LT((p.end_sites[t] - q.end_sites[t]).norm(), kBvhRoundTripCm) << t;
+    // The forearm's channels differ: it is what the wrist turns.
+    EXPECT_GT(std::abs(v[3] - plain.value().frames[0][3]) +
+                  std::abs(v[4] - plain.value().frames[0][4]) +
+                  std::abs(v[5] - plain.value().frames[0][5]),
+              10.0);
+  }
+}
+
 TEST(Bvh, RestPoseIsFlatWithOffsetsAlongTheBones) {
   const HandModel& model = HandModel::standard();
   Result<BvhClip> clip = parseBvh(bvhFromHandshape(model, Handshape{}));
@@ -107,20 +143,24 @@ TEST(Bvh, RestPoseIsFlatWithOffsetsAlongTheBones) {
   // With every channel zero each bone points up the file's +Y, so a child's
   // offset is (0, segment length, 0): the rest rotations are in the channels.
   const FingerGeometry& index_finger = model.finger(Finger::Index);
-  EXPECT_EQ(j[5].name, "index_middle");
-  EXPECT_NEAR((j[5].offset - Vec3(0, index_finger.proximal_length * 0.1, 0)).norm(), 0, 1e-6);
-  EXPECT_NEAR((j[6].offset - Vec3(0, index_finger.middle_length * 0.1, 0)).norm(), 0, 1e-6);
-  ASSERT_TRUE(j[6].end_site.has_value());
-  EXPECT_NEAR((*j[6].end_site - Vec3(0, index_finger.distal_length * 0.1, 0)).norm(), 0, 1e-6);
-  EXPECT_NEAR((j[2].offset - Vec3(0, model.thumb().metacarpal_length * 0.1, 0)).norm(), 0, 1e-6);
-  // The palm's children sit at their joint centres (file axes: x = palm y).
-  EXPECT_NEAR(j[4].offset.x(), index_finger.mcp_position.y() * 0.1, 1e-6);
-  EXPECT_NEAR(j[4].offset.y(), index_finger.mcp_position.z() * 0.1, 1e-6);
-  EXPECT_NEAR(j[4].offset.z(), index_finger.mcp_position.x() * 0.1, 1e-6);
+  // Joint 0 is the forearm, 1 + b body b.
+  EXPECT_EQ(j[6].name, "index_middle");
+  EXPECT_NEAR((j[6].offset - Vec3(0, index_finger.proximal_length * 0.1, 0)).norm(), 0, 1e-6);
+  EXPECT_NEAR((j[7].offset - Vec3(0, index_finger.middle_length * 0.1, 0)).norm(), 0, 1e-6);
+  ASSERT_TRUE(j[7].end_site.has_value());
+  EXPECT_NEAR((*j[7].end_site - Vec3(0, index_finger.distal_length * 0.1, 0)).norm(), 0, 1e-6);
+  EXPECT_NEAR((j[3].offset - Vec3(0, model.thumb().metacarpal_length * 0.1, 0)).norm(), 0, 1e-6);
+  // The palm sits at the forearm's origin (the wrist's centre); its children
+  // at their joint centres (file axes: x = palm y).
+  EXPECT_EQ(j[1].offset, Vec3::Zero());
+  EXPECT_NEAR(j[5].offset.x(), index_finger.mcp_position.y() * 0.1, 1e-6);
+  EXPECT_NEAR(j[5].offset.y(), index_finger.mcp_position.z() * 0.1, 1e-6);
+  EXPECT_NEAR(j[5].offset.z(), index_finger.mcp_position.x() * 0.1, 1e-6);
   // The neutral thumb needs its rest twist in the channels (BVH has no rest
-  // rotations): the metacarpal's channels are not all zero.
+  // rotations): the metacarpal's channels (after the forearm's 6 and the
+  // palm's 3) are not all zero.
   const std::vector<double>& v = clip.value().frames[0];
-  const double thumb_channels = std::abs(v[6]) + std::abs(v[7]) + std::abs(v[8]);
+  const double thumb_channels = std::abs(v[9]) + std::abs(v[10]) + std::abs(v[11]);
   EXPECT_GT(thumb_channels, 45.0);
 }
 
@@ -129,19 +169,25 @@ TEST(Bvh, ChannelOrdersAndEndSites) {
   ASSERT_TRUE(clip.ok()) << clip.error();
   const std::vector<BvhJoint>& j = clip.value().joints;
   using C = BvhChannel;
+  ASSERT_EQ(j.size(), 17u);
+  EXPECT_EQ(j[0].name, "forearm");
+  EXPECT_EQ(j[0].parent, -1);
   EXPECT_EQ(j[0].channels, (std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation,
                                            C::Yrotation, C::Xrotation}));
-  for (int b : {1, 2, 3})
+  // The palm (the wrist) and the thumb: Y X Z.
+  for (int b : {1, 2, 3, 4})
     EXPECT_EQ(j[static_cast<std::size_t>(b)].channels,
               (std::vector<C>{C::Yrotation, C::Xrotation, C::Zrotation}));
-  for (int b = 4; b < 16; ++b)
+  for (int b = 5; b < 17; ++b)
     EXPECT_EQ(j[static_cast<std::size_t>(b)].channels,
               (std::vector<C>{C::Zrotation, C::Yrotation, C::Xrotation}));
   int end_sites = 0;
   for (const BvhJoint& joint : j) end_sites += joint.end_site ? 1 : 0;
   EXPECT_EQ(end_sites, 5);
-  EXPECT_EQ(clip.value().channelCount(), 6u + 15u * 3u);
-  for (std::size_t b = 1; b < 16; ++b) EXPECT_EQ(j[b].parent, kBodyParents[b]);
+  EXPECT_EQ(clip.value().channelCount(), 6u + 16u * 3u);
+  EXPECT_EQ(j[1].name, "palm");
+  EXPECT_EQ(j[1].parent, 0) << "the palm's parent is the forearm";
+  for (std::size_t b = 1; b < 16; ++b) EXPECT_EQ(j[1 + b].parent, 1 + kBodyParents[b]);
 }
 
 // The middle Euler angle of every joint stays far from ±90° over the whole
@@ -167,8 +213,8 @@ TEST(Bvh, NoGimbalLockOverTheRangeOfMotion) {
   ASSERT_TRUE(clip.ok()) << clip.error();
   double worst_middle = 0;
   for (const std::vector<double>& frame : clip.value().frames)
-    for (std::size_t b = 1; b < 16; ++b)
-      worst_middle = std::max(worst_middle, std::abs(frame[3 + 3 * b + 1]));
+    for (std::size_t b = 0; b < 16; ++b)  // body b's channels follow the forearm's 6
+      worst_middle = std::max(worst_middle, std::abs(frame[6 + 3 * b + 1]));
   EXPECT_LT(worst_middle, 60.0);
 }
 
@@ -206,11 +252,13 @@ TEST(Bvh, UnitsAndMixamoNames) {
       parseBvh(bvhFromHandshape(model, left, {.units_per_mm = 1.0, .naming = BvhNaming::Mixamo}));
   ASSERT_TRUE(clip.ok()) << clip.error();
   const std::vector<BvhJoint>& j = clip.value().joints;
-  EXPECT_EQ(j[0].name, "LeftHand");
-  EXPECT_EQ(j[1].name, "LeftHandThumb1");
-  EXPECT_EQ(j[6].name, "LeftHandIndex3");
-  EXPECT_EQ(j[15].name, "LeftHandPinky3");
-  EXPECT_NEAR(j[5].offset.y(), model.finger(Finger::Index).proximal_length, 1e-6);  // millimetres
+  EXPECT_EQ(j[0].name, "LeftForeArm");
+  EXPECT_EQ(j[1].name, "LeftHand");
+  EXPECT_EQ(j[2].name, "LeftHandThumb1");
+  EXPECT_EQ(j[7].name, "LeftHandIndex3");
+  EXPECT_EQ(j[16].name, "LeftHandPinky3");
+  EXPECT_NEAR(j[6].offset.y(), model.finger(Finger::Index).proximal_length, 1e-6);  // millimetres
+  EXPECT_EQ(bvhForearmName(BvhNaming::Mixamo, Side::Right), "RightForeArm");
   EXPECT_EQ(bvhJointNames(BvhNaming::Mixamo, Side::Right)[7], "RightHandMiddle1");
 }
 
@@ -235,7 +283,10 @@ std::string replaceFirst(std::string s, const std::string& from, const std::stri
 
 TEST(BvhMalformed, Truncated) {
   const std::string text = validText();
-  EXPECT_THAT(errorOf(text.substr(0, text.find("MOTION") / 2)), HasSubstr("end of file"));
+  // Cut at a line's end halfway through the hierarchy (a cut inside a word
+  // would read as a misspelt keyword instead).
+  EXPECT_THAT(errorOf(text.substr(0, text.rfind('\n', text.find("MOTION") / 2) + 1)),
+              HasSubstr("end of file"));
   EXPECT_THAT(errorOf(text.substr(0, text.find("  JOINT index_proximal"))),
               HasSubstr("end of file inside joint \"palm\" (missing \"}\")"));
   // Cut in the motion: the last frame line is short or missing.
@@ -260,7 +311,7 @@ TEST(BvhMalformed, MissingFramesAndWrongCounts) {
   std::string short_line = text;
   short_line.erase(first_frame, short_line.find(' ', first_frame) - first_frame + 1);
   EXPECT_THAT(errorOf(short_line), HasSubstr("frame 0 (line"));
-  EXPECT_THAT(errorOf(short_line), HasSubstr("expected 51 values, got 50"));
+  EXPECT_THAT(errorOf(short_line), HasSubstr("expected 54 values, got 53"));
 }
 
 TEST(BvhMalformed, WrongTypesAndNonFiniteValues) {

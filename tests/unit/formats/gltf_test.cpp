@@ -139,6 +139,44 @@ TEST(Gltf, AnOrientedHandshapeIsHeldSoInTheFile) {
         << mh.nodes[n].name;
 }
 
+// The forearm node is the scene's root and the palm's parent; the palm's
+// rotation relative to it is the wrist's (forearmFromPalm, in file axes), and
+// the hand keeps its orientation in the world whatever the wrist.
+TEST(Gltf, TheForearmIsThePalmsParentAndTheWristItsRotation) {
+  const HandModel& model = HandModel::standard();
+  const WristAngles wrist{.flexion = -30, .deviation = 15, .forearm_rotation = -70};
+  const Mat3 a = palmToYUp();
+  for (Side side : {Side::Right, Side::Left}) {
+    Handshape h = letterD();
+    h.side = side;
+    h.orientation = makeOrientation(Vec3(1, 0, 1), Vec3::UnitY(), wrist).value();
+    Handshape straight = h;
+    straight.orientation->wrist = {};
+    const tinygltf::Model m = load(gltfFromHandshape(model, h, nullptr).value(), true);
+    const tinygltf::Model ms = load(gltfFromHandshape(model, straight, nullptr).value(), true);
+    ASSERT_EQ(m.nodes.size(), 22u);
+    EXPECT_EQ(m.scenes[0].nodes, std::vector<int>{21});
+    EXPECT_EQ(m.nodes[21].name, "forearm");
+    EXPECT_EQ(m.nodes[21].children, std::vector<int>{0});
+    EXPECT_TRUE(m.nodes[0].translation.empty()) << "the palm sits at the forearm's origin";
+    const Mat3 wrist_file = localMatrix(m.nodes[0]).topLeftCorner<3, 3>();
+    Mat3 expected = forearmFromPalm(wrist);
+    if (side == Side::Left) {  // the mirror S R S (docs/conventions.md, "Left hand")
+      const Mat3 mirror = Vec3(1, -1, 1).asDiagonal();
+      expected = mirror * expected * mirror;
+    }
+    EXPECT_LT((wrist_file - a * expected * a.transpose()).norm(), 1e-6);
+    // The forearm's +Y (its z) points along the forearm toward the hand: the
+    // palm's bone axis with a straight wrist, turned by the wrist otherwise.
+    const std::vector<Eigen::Matrix4d> w = worldMatrices(m), ws = worldMatrices(ms);
+    EXPECT_LT((w[0] - ws[0]).norm(), 1e-6) << "the hand is where its orientation puts it";
+    EXPECT_LT((w[21].topLeftCorner<3, 3>() * wrist_file - w[0].topLeftCorner<3, 3>()).norm(), 1e-6);
+    EXPECT_LT((ws[21] - ws[0]).norm(), 1e-6)
+        << "a straight wrist: the forearm's frame is the palm's";
+    EXPECT_GT((w[21] - ws[21]).norm(), 0.5);
+  }
+}
+
 TEST(Gltf, SkinHasInverseBindMatricesOfTheNeutralPose) {
   const HandModel& model = HandModel::standard();
   const SkinnedMesh mesh = boneBoxMesh(model);
@@ -147,9 +185,13 @@ TEST(Gltf, SkinHasInverseBindMatricesOfTheNeutralPose) {
   const tinygltf::Model m = load(file.value(), false);
   ASSERT_EQ(m.skins.size(), 1u);
   const tinygltf::Skin& skin = m.skins[0];
-  ASSERT_EQ(skin.joints.size(), 16u);
-  EXPECT_EQ(skin.skeleton, 0);
+  // The 16 bodies, then the forearm (node 21, after the five fingertips).
+  ASSERT_EQ(skin.joints.size(), 17u);
+  EXPECT_EQ(skin.joints[16], 21);
+  EXPECT_EQ(m.nodes[21].name, "forearm");
+  EXPECT_EQ(skin.skeleton, 21);
   const std::vector<float> ibm = read<float>(m, skin.inverseBindMatrices, 16);
+  ASSERT_EQ(ibm.size(), 17u * 16u);
   HandPose bind;
   poseFromControls(model, HandshapeControls{}, bind);
   const Mat3 a = palmToYUp();
@@ -168,7 +210,13 @@ TEST(Gltf, SkinHasInverseBindMatricesOfTheNeutralPose) {
   const tinygltf::Node& mesh_node = m.nodes.back();
   EXPECT_EQ(mesh_node.skin, 0);
   EXPECT_TRUE(mesh_node.translation.empty() && mesh_node.rotation.empty());
-  EXPECT_EQ(m.scenes[0].nodes, (std::vector<int>{0, static_cast<int>(m.nodes.size()) - 1}));
+  EXPECT_EQ(m.scenes[0].nodes, (std::vector<int>{21, static_cast<int>(m.nodes.size()) - 1}));
+  // The forearm's bind pose is the palm's frame (a straight wrist).
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      EXPECT_NEAR(static_cast<double>(
+                      ibm[16 * 16 + 4 * static_cast<std::size_t>(c) + static_cast<std::size_t>(r)]),
+                  r == c ? 1.0 : 0.0, 1e-7);
 }
 
 TEST(Gltf, WeightsSumToOneInSinglePrecisionAndUnusedSlotsAreJointZero) {
@@ -252,11 +300,12 @@ TEST(Gltf, AnimationSharesOneTimeAccessorAndKeepsQuaternionsInOneHemisphere) {
   ASSERT_EQ(m.animations.size(), 1u);
   const tinygltf::Animation& anim = m.animations[0];
   EXPECT_EQ(anim.name, "wave");
-  ASSERT_EQ(anim.channels.size(), 16u);
+  // A rotation per body, then the forearm's (node 21).
+  ASSERT_EQ(anim.channels.size(), 17u);
   const int input = anim.samplers[0].input;
-  for (std::size_t c = 0; c < 16; ++c) {
+  for (std::size_t c = 0; c < 17; ++c) {
     EXPECT_EQ(anim.channels[c].target_path, "rotation");
-    EXPECT_EQ(anim.channels[c].target_node, static_cast<int>(c));
+    EXPECT_EQ(anim.channels[c].target_node, c < 16 ? static_cast<int>(c) : 21);
     EXPECT_EQ(anim.samplers[static_cast<std::size_t>(anim.channels[c].sampler)].input, input);
     EXPECT_EQ(anim.samplers[c].interpolation, "LINEAR");
   }
@@ -266,7 +315,7 @@ TEST(Gltf, AnimationSharesOneTimeAccessorAndKeepsQuaternionsInOneHemisphere) {
   EXPECT_EQ(in.minValues, std::vector<double>{0.0});
   EXPECT_NEAR(in.maxValues[0], 1.2, 1e-6);
   for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GT(times[i], times[i - 1]);
-  for (std::size_t c = 0; c < 16; ++c) {
+  for (std::size_t c = 0; c < 17; ++c) {
     const std::vector<float> q = read<float>(m, anim.samplers[c].output, 4);
     for (std::size_t k = 0; k < times.size(); ++k) {
       const double norm =
