@@ -94,7 +94,7 @@ TEST_F(ExportCli, GlbAndGltfFromAHandshapeFile) {
   ASSERT_EQ(gltf.exit_code, 0) << gltf.err;
   const auto j = nlohmann::json::parse(read("d.out"));
   EXPECT_EQ(j["asset"]["version"], "2.0");
-  EXPECT_EQ(j["skins"][0]["joints"].size(), 16u);
+  EXPECT_EQ(j["skins"][0]["joints"].size(), 17u);  // the 16 bodies and the forearm
   const auto bare = runCommand(kCli + " export " + shellQuote(kSample) + " --no-mesh -o " +
                                shellQuote(path("bare.gltf")));
   ASSERT_EQ(bare.exit_code, 0) << bare.err;
@@ -150,7 +150,8 @@ TEST_F(ExportCli, SequenceToBvhAndLandmarks) {
   Result<BvhClip> clip = readBvhFile(path("s.bvh"));
   ASSERT_TRUE(clip.ok()) << clip.error();
   EXPECT_EQ(clip.value().frames.size(), 25u);  // 0 .. 1 s at 24 fps
-  EXPECT_EQ(clip.value().joints[0].name, "LeftHand");
+  EXPECT_EQ(clip.value().joints[0].name, "LeftForeArm");
+  EXPECT_EQ(clip.value().joints[1].name, "LeftHand");
 
   const auto lm =
       runCommand(kCli + " export --sequence " + shellQuote(path("d_fist_d.json")) +
