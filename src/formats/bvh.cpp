@@ -318,10 +318,12 @@ std::string bvhFromSequence(const HandModel& model, const HandshapeSequence& seq
   std::vector<HandPose> poses(last + 1);
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const double t = static_cast<double>(i) / fps;
-    // The forearm turns with the keys' orientations (sampleOrientation), the
-    // palm with the wrist's angles.
+    // The forearm turns with the keys' orientations (sampleOrientation) and
+    // moves along the root trajectory (samplePosition), the palm turns with
+    // the wrist's angles.
     poseFromControls(model, sampleControls(model, sequence, t), poses[i], nullptr,
-                     heldPoseOptions(model, sequence.side, sampleOrientation(sequence, t)));
+                     heldPoseOptions(model, sequence.side, sampleOrientation(sequence, t),
+                                     samplePosition(sequence, t)));
   }
   return writeBvh(model, sequence.side, poses, 1.0 / fps, settings);
 }

@@ -397,7 +397,8 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
   HandPose pose;
   // The root turns with the keys' orientations (sampleOrientation).
   const auto options = [&](double t) {
-    return heldPoseOptions(model, sequence.side, sampleOrientation(sequence, t));
+    return heldPoseOptions(model, sequence.side, sampleOrientation(sequence, t),
+                           samplePosition(sequence, t));
   };
   for (double t : times) {
     poseFromControls(model, sampleControls(model, sequence, t), pose, nullptr, options(t));
@@ -448,6 +449,27 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
     channel.sampler = static_cast<int>(anim.samplers.size()) - 1;
     channel.target_node = nodeOfSlot(j);
     channel.target_path = "rotation";
+    anim.channels.push_back(channel);
+  }
+  // The root trajectory: the forearm node's translation, only when the
+  // sequence has one (a sequence without positions holds the hand at the
+  // origin, as before trajectories existed).
+  if (sequence.hasTrajectory()) {
+    std::vector<float> output;
+    output.reserve(3 * samples.size());
+    for (const LocalPose& s : samples)
+      for (Eigen::Index k = 0; k < 3; ++k)
+        output.push_back(static_cast<float>(s.translation[kForearmSlot][k]));
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input_accessor;
+    sampler.output =
+        b.accessor(output, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, samples.size(), 0);
+    sampler.interpolation = step ? "STEP" : "LINEAR";
+    anim.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    channel.target_node = static_cast<int>(kForearmNode);
+    channel.target_path = "translation";
     anim.channels.push_back(channel);
   }
   b.model.animations.push_back(anim);

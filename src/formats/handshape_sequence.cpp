@@ -41,8 +41,28 @@ Result<SequenceKey> readKey(const json& v, std::size_t i, Side side,
                             const HandshapeResolver& resolver) {
   const std::string where = keyWhere(i);
   if (!v.is_object()) return Error{where + ": expected an object, got " + typeName(v)};
-  if (Status s = rejectUnknown(v, where, {"time", "handshape"}); !s) return Error{s.error()};
+  if (Status s = rejectUnknown(v, where, {"time", "handshape", "position"}); !s)
+    return Error{s.error()};
   SequenceKey key;
+  if (const auto p = v.find("position"); p != v.end()) {
+    const std::string at = where + ".position";
+    if (!p->is_array() || p->size() != 3)
+      return Error{at + ": expected [x, y, z] (mm, the signer's space), got " + describeJson(*p)};
+    Vec3 position;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const json& c = (*p)[k];
+      if (!c.is_number())
+        return Error{at + "[" + std::to_string(k) + "]: expected a number (mm), got " +
+                     typeName(c)};
+      position[static_cast<Eigen::Index>(k)] = c.get<double>();
+      if (!std::isfinite(position[static_cast<Eigen::Index>(k)]) ||
+          std::abs(position[static_cast<Eigen::Index>(k)]) > kMaxPositionMm)
+        return Error{at + "[" + std::to_string(k) + "]: " + describeJson(c) +
+                     " is not a finite number within " +
+                     std::to_string(static_cast<int>(kMaxPositionMm)) + " mm"};
+    }
+    key.position = position;
+  }
   const auto time = v.find("time");
   if (time == v.end()) return Error{where + ".time: missing (seconds)"};
   if (!time->is_number())
@@ -136,6 +156,7 @@ HandshapeSequence sequenceForSide(const HandshapeSequence& sequence, Side side) 
   for (SequenceKey& k : out.keys) {
     k.handshape.side = sequence.side;
     k.handshape = handshapeForSide(k.handshape, side);
+    if (k.position && side != sequence.side) k.position->x() = -k.position->x();
   }
   out.side = side;
   return out;
@@ -212,7 +233,9 @@ json toJson(const HandshapeSequence& seq) {
       shape = toJson(k.handshape);
       shape.erase("hand");  // the sequence's hand governs
     }
-    keys.push_back({{"time", k.time}, {"handshape", std::move(shape)}});
+    json key{{"time", k.time}, {"handshape", std::move(shape)}};
+    if (k.position) key["position"] = {k.position->x(), k.position->y(), k.position->z()};
+    keys.push_back(std::move(key));
   }
   out["keys"] = std::move(keys);
   return out;
@@ -293,6 +316,50 @@ HandOrientation sampleOrientation(const HandshapeSequence& seq, double time) {
                (1 - u) * a.wrist.deviation + u * b.wrist.deviation,
                (1 - u) * a.wrist.forearm_rotation + u * b.wrist.forearm_rotation};
   return out;
+}
+
+bool HandshapeSequence::hasTrajectory() const {
+  return std::any_of(keys.begin(), keys.end(),
+                     [](const SequenceKey& k) { return k.position.has_value(); });
+}
+
+Vec3 samplePosition(const HandshapeSequence& seq, double time) {
+  HANDSHAPE_ASSERT(!seq.keys.empty(), "a sequence has at least one key");
+  HANDSHAPE_ASSERT(std::isfinite(time), "sample time must be finite");
+  const auto& keys = seq.keys;
+  auto of = [](const SequenceKey& k) { return k.position.value_or(Vec3::Zero()); };
+  if (time <= keys.front().time) return of(keys.front());
+  if (time >= keys.back().time) return of(keys.back());
+  const auto next = std::upper_bound(keys.begin(), keys.end(), time,
+                                     [](double t, const SequenceKey& k) { return t < k.time; });
+  const SequenceKey& k0 = *(next - 1);
+  const SequenceKey& k1 = *next;
+  const Vec3 a = of(k0), b = of(k1);
+  if (seq.interpolation == Interpolation::Step) return a;
+  double u = (time - k0.time) / (k1.time - k0.time);
+  if (seq.interpolation == Interpolation::Monotone) {
+    // As sampleControls: per coordinate, PCHIP tangents, Hermite basis.
+    const bool has_prev = next - 1 != keys.begin();
+    const bool has_next = next + 1 != keys.end();
+    const double h = k1.time - k0.time;
+    const double h_prev = has_prev ? k0.time - (next - 2)->time : 0.0;
+    const double h_next = has_next ? (next + 1)->time - k1.time : 0.0;
+    const Vec3 before = has_prev ? of(*(next - 2)) : a;
+    const Vec3 after = has_next ? of(*(next + 1)) : b;
+    const double u2 = u * u, u3 = u2 * u;
+    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u;
+    const double h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+    Vec3 out;
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const double d = (b[i] - a[i]) / h;
+      const double m0 = has_prev ? monotoneTangent((a[i] - before[i]) / h_prev, h_prev, d, h) : 0.0;
+      const double m1 = has_next ? monotoneTangent(d, h, (after[i] - b[i]) / h_next, h_next) : 0.0;
+      out[i] = h00 * a[i] + h10 * h * m0 + h01 * b[i] + h11 * h * m1;
+    }
+    return out;
+  }
+  if (seq.interpolation == Interpolation::Smooth) u = smoothstep(u);
+  return (1.0 - u) * a + u * b;
 }
 
 Status checkAnimationSize(const HandshapeSequence& seq, double fps) {

@@ -41,13 +41,16 @@ inline Transform orientationRoot(const HandOrientation& orientation) {
 }
 
 /// The pose options of a hand held as `orientation` says, for the exporters:
-/// the root of orientationRoot and the wrist's angles clamped to the model's
-/// ranges (clampWrist), which place HandPose::forearm behind the palm.
+/// the root of orientationRoot, moved so that the wrist's centre is at
+/// `position` (the signer's space, mm: the files' axes), and the wrist's
+/// angles clamped to the model's ranges (clampWrist), which place
+/// HandPose::forearm behind the palm.
 inline PoseOptions heldPoseOptions(const HandModel& model, Side side,
-                                   const HandOrientation& orientation) {
-  return {.side = side,
-          .root = orientationRoot(orientation),
-          .wrist = clampWrist(model.limits(), orientation.wrist)};
+                                   const HandOrientation& orientation,
+                                   const Vec3& position = Vec3::Zero()) {
+  Transform root = orientationRoot(orientation);
+  root.translation = palmToYUp().transpose() * position;
+  return {.side = side, .root = root, .wrist = clampWrist(model.limits(), orientation.wrist)};
 }
 
 }  // namespace handshape

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -59,7 +60,14 @@ struct SequenceKey {
   double time = 0;        ///< seconds from the start of the sequence, >= 0
   Handshape handshape;    ///< resolved controls (the name reference, if any, below)
   std::string reference;  ///< the library name the key referred to; empty if inline
+  /// The root trajectory: where the wrist's centre (the palm's origin) is, in
+  /// the signer's space (docs/conventions.md, "Orientation"), mm. Unset: the
+  /// origin, which is where a sequence without a trajectory holds the hand.
+  std::optional<Vec3> position{};
 };
+
+/// Bound on a key's position, mm: a hand moves within arm's reach.
+inline constexpr double kMaxPositionMm = 10'000.0;
 
 /// A validated sequence: at least one key, times strictly increasing.
 struct HandshapeSequence {
@@ -68,6 +76,9 @@ struct HandshapeSequence {
   Interpolation interpolation = Interpolation::Linear;
   std::vector<SequenceKey> keys;
   double duration() const { return keys.empty() ? 0.0 : keys.back().time; }
+  /// Whether any key has a position (the exporters then animate the root's
+  /// translation).
+  bool hasTrajectory() const;
 };
 
 /// `handshape` as posed for `side`: the same shape (a left hand mirrors its
@@ -82,7 +93,8 @@ Handshape handshapeForSide(const Handshape& handshape, Side side);
 using HandshapeResolver = std::function<Result<Handshape>(std::string_view name)>;
 
 /// `sequence` as posed for `side`: every key's handshape through
-/// handshapeForSide from the sequence's side.
+/// handshapeForSide from the sequence's side, and for the other hand the
+/// positions mirrored left to right (X → −X) like the orientations.
 HandshapeSequence sequenceForSide(const HandshapeSequence& sequence, Side side);
 
 /// Parses sequence JSON. A key that names a handshape needs `resolver`; with
@@ -109,6 +121,12 @@ HandshapeControls sampleControls(const HandModel& model, const HandshapeSequence
 /// linear for Linear), the wrist's angles interpolated alike. Before the first
 /// key and after the last, the nearest key holds.
 HandOrientation sampleOrientation(const HandshapeSequence& sequence, double time);
+
+/// The wrist's centre at `time` seconds (SequenceKey::position, the origin
+/// for a key without one), each coordinate interpolated as the controls are
+/// (linear, smoothstep, step or monotone). Before the first key and after the
+/// last, the nearest key holds.
+Vec3 samplePosition(const HandshapeSequence& sequence, double time);
 
 /// Ok if sampling `sequence` at `fps` stays within the limits above (fps in
 /// (0, kMaxAnimationFps], at most kMaxAnimationFrames samples, grid and keys

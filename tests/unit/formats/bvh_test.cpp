@@ -135,6 +135,24 @@ TEST(Bvh, ThePalmsChannelsAreTheWristAngles) {
   }
 }
 
+// The root trajectory is the forearm's position channels (the signer's space
+// is the file's, centimetres); the hand moves with it, its shape unchanged.
+TEST(Bvh, ARootTrajectoryMovesTheForearm) {
+  const HandModel& model = HandModel::standard();
+  HandshapeSequence seq = testSequence(Side::Right);
+  seq.keys[2].position = Vec3(120, -60, 30);
+  Result<BvhClip> clip = parseBvh(bvhFromSequence(model, seq, 30));
+  Result<BvhClip> still = parseBvh(bvhFromSequence(model, testSequence(Side::Right), 30));
+  ASSERT_TRUE(clip.ok() && still.ok());
+  for (std::size_t f = 0; f < clip.value().frames.size(); ++f) {
+    const Vec3 at = samplePosition(seq, static_cast<double>(f) / 30) * 0.1;
+    const std::vector<double>& v = clip.value().frames[f];
+    EXPECT_LT((Vec3(v[0], v[1], v[2]) - at).norm(), kBvhRoundTripCm) << f;
+    const BvhPositions p = bvhPositions(clip.value(), f), q = bvhPositions(still.value(), f);
+    EXPECT_LT((p.end_sites[1] - at - q.end_sites[1]).norm(), kBvhRoundTripCm) << f;
+  }
+}
+
 TEST(Bvh, RestPoseIsFlatWithOffsetsAlongTheBones) {
   const HandModel& model = HandModel::standard();
   Result<BvhClip> clip = parseBvh(bvhFromHandshape(model, Handshape{}));

@@ -333,6 +333,36 @@ TEST(Gltf, AnimationSharesOneTimeAccessorAndKeepsQuaternionsInOneHemisphere) {
   }
 }
 
+// A root trajectory (SequenceKey::position) animates the forearm node's
+// translation: the wrist's centre in the signer's space, in metres; without
+// one the animation has rotations only.
+TEST(Gltf, ARootTrajectoryAnimatesTheForearmsTranslation) {
+  const HandModel& model = HandModel::standard();
+  HandshapeSequence seq = sequence(Interpolation::Linear);
+  {
+    const tinygltf::Model m = load(gltfFromSequence(model, seq, nullptr).value(), true);
+    for (const tinygltf::AnimationChannel& c : m.animations[0].channels)
+      EXPECT_EQ(c.target_path, "rotation");
+  }
+  seq.keys[1].position = Vec3(-150, 40, 200);
+  const tinygltf::Model m = load(gltfFromSequence(model, seq, nullptr, {.fps = 10}).value(), true);
+  const tinygltf::Animation& anim = m.animations[0];
+  ASSERT_EQ(anim.channels.size(), 18u);
+  const tinygltf::AnimationChannel& c = anim.channels.back();
+  EXPECT_EQ(c.target_path, "translation");
+  EXPECT_EQ(c.target_node, 21);
+  const tinygltf::AnimationSampler& sampler = anim.samplers[static_cast<std::size_t>(c.sampler)];
+  const std::vector<float> times = read<float>(m, sampler.input, 1);
+  const std::vector<float> xyz = read<float>(m, sampler.output, 3);
+  ASSERT_EQ(xyz.size(), 3 * times.size());
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const Vec3 expected = samplePosition(seq, static_cast<double>(times[k])) * 1e-3;
+    const Vec3 got(static_cast<double>(xyz[3 * k]), static_cast<double>(xyz[3 * k + 1]),
+                   static_cast<double>(xyz[3 * k + 2]));
+    EXPECT_LT((got - expected).norm(), kFloatPositionM) << times[k];
+  }
+}
+
 TEST(Gltf, StepSequencesUseStepSamplersAtTheKeyTimes) {
   const HandModel& model = HandModel::standard();
   Result<GltfFile> file = gltfFromSequence(model, sequence(Interpolation::Step), nullptr);

@@ -409,5 +409,53 @@ TEST(HandshapeForSide, ASequenceMirrorsEveryKeyAndItsSamples) {
   }
 }
 
+TEST(HandshapeSequenceTrajectory, PositionsParseRoundTripAndInterpolate) {
+  json j = sequenceJson();
+  j["keys"][0]["position"] = {0, 0, 0};
+  j["keys"][1]["position"] = {100, -50, 20};
+  Result<HandshapeSequence> seq = handshapeSequenceFromJson(j, testLibrary);
+  ASSERT_TRUE(seq.ok()) << seq.error();
+  EXPECT_TRUE(seq.value().hasTrajectory());
+  EXPECT_FALSE(seq.value().keys[2].position.has_value());
+  const json back = toJson(seq.value());
+  EXPECT_EQ(back["keys"][1]["position"], json({100.0, -50.0, 20.0}));
+  EXPECT_FALSE(back["keys"][2].contains("position"));
+  EXPECT_EQ(toJson(handshapeSequenceFromJson(back, testLibrary).value()), back);
+  // Linear between keys; a key without a position is at the origin.
+  EXPECT_TRUE(samplePosition(seq.value(), 0.25).isApprox(Vec3(50, -25, 10), 1e-12));
+  EXPECT_TRUE(samplePosition(seq.value(), 0.5).isApprox(Vec3(100, -50, 20), 1e-12));
+  EXPECT_TRUE(samplePosition(seq.value(), 9).isZero(0));
+  HandshapeSequence smooth = seq.value();
+  smooth.interpolation = Interpolation::Smooth;
+  EXPECT_NEAR(samplePosition(smooth, 0.125).x(), 100 * 0.15625, 1e-9) << "smoothstep(0.25)";
+  smooth.interpolation = Interpolation::Monotone;
+  for (double t = 0; t <= 1.25; t += 0.01) {
+    const Vec3 p = samplePosition(smooth, t);
+    EXPECT_GE(p.x(), -1e-9);
+    EXPECT_LE(p.x(), 100 + 1e-9) << "monotone never overshoots the keys";
+  }
+  // The other hand mirrors the trajectory left to right.
+  const HandshapeSequence left = sequenceForSide(seq.value(), Side::Left);
+  EXPECT_TRUE(left.keys[1].position->isApprox(Vec3(-100, -50, 20), 1e-12));
+}
+
+TEST(HandshapeSequenceTrajectory, OldFilesReadTheSame) {
+  Result<HandshapeSequence> seq = handshapeSequenceFromJson(sequenceJson(), testLibrary);
+  ASSERT_TRUE(seq.ok());
+  EXPECT_FALSE(seq.value().hasTrajectory());
+  for (double t : {0.0, 0.3, 1.0}) EXPECT_TRUE(samplePosition(seq.value(), t).isZero(0));
+  for (const auto& k : toJson(seq.value())["keys"]) EXPECT_FALSE(k.contains("position"));
+}
+
+TEST(HandshapeSequenceTrajectory, BadPositionsAreErrorsNamingTheKey) {
+  json j = sequenceJson();
+  j["keys"][1]["position"] = {1, 2};
+  EXPECT_THAT(errorOf(j), HasSubstr("keys[1].position: expected [x, y, z]"));
+  j["keys"][1]["position"] = {1, "2", 3};
+  EXPECT_THAT(errorOf(j), HasSubstr("keys[1].position[1]: expected a number"));
+  j["keys"][1]["position"] = {1, 2, 1e9};
+  EXPECT_THAT(errorOf(j), HasSubstr("keys[1].position[2]"));
+}
+
 }  // namespace
 }  // namespace handshape
