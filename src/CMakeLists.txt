@@ -34,6 +34,7 @@ add_library(handshape
   skinning/skinning.cpp
   animation/transition_planner.cpp
   animation/fingerspelling.cpp
+  animation/letter_movements.cpp
 )
 add_library(handshape::handshape ALIAS handshape)
 target_include_directories(handshape PUBLIC
