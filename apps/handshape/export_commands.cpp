@@ -55,6 +55,13 @@ Result<Handshape> loadHandshape(const ExportSettings& s) {
   return s.resolver(s.input);
 }
 
+// The movement of a NAME input that is no file (J, Z), if it has one.
+std::optional<HandshapeSequence> movementOf(const ExportSettings& s) {
+  std::error_code ec;
+  if (!s.movement || s.input == "-" || std::filesystem::exists(s.input, ec)) return std::nullopt;
+  return s.movement(s.input);
+}
+
 Result<HandshapeSequence> loadSequence(const ExportSettings& s) {
   Result<std::string> text = readTextFile(s.sequence, kMaxSequenceFileBytes, "a sequence file");
   if (!text) return Error{text.error()};
@@ -188,7 +195,6 @@ int runExport(const ExportSettings& s) {
   if (!format) return kExitBadInput;
   const HandModel& model = HandModel::standard();
   const bool is_sequence = !s.sequence.empty();
-
   std::optional<Handshape> shape;
   std::optional<HandshapeSequence> seq;
   if (is_sequence) {
@@ -200,6 +206,10 @@ int runExport(const ExportSettings& s) {
     if (s.side) seq = sequenceForSide(*seq, *s.side);
     for (std::size_t i = 0; i < seq->keys.size(); ++i)
       warnClamps(model, seq->keys[i].handshape.controls, "keys[" + std::to_string(i) + "] ");
+  } else if (std::optional<HandshapeSequence> moving = movementOf(s)) {
+    // `export j`: the letter's movement, exported as an animation.
+    seq = s.side ? sequenceForSide(*moving, *s.side) : std::move(*moving);
+    if (Status size = checkAnimationSize(*seq, s.fps); !size) return fail(s.input, size.error());
   } else {
     Result<Handshape> r = loadHandshape(s);
     if (!r) return fail(displayName(s.input), r.error());

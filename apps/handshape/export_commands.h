@@ -37,6 +37,10 @@ struct ExportSettings {
   /// that say no library is connected. Sequence keys naming "*.json" are read
   /// as handshape files relative to the sequence file without it.
   HandshapeResolver resolver;
+  /// A NAME whose letter is made by a movement (J, Z: animation/
+  /// letter_movements.h) → its sequence, exported as an animation; nullopt
+  /// for any other name. main.cpp connects the library's movements here.
+  std::function<std::optional<HandshapeSequence>(std::string_view name)> movement;
   /// Builds the mesh the glTF skins (bound to the model's neutral pose, right
   /// hand). Unset = the stand-in boneBoxMesh; main.cpp connects the
   /// procedural hand mesh here.

@@ -1,5 +1,6 @@
 #include "library_commands.h"
 
+#include "handshape/animation/letter_movements.h"
 #include "handshape/core/file_io.h"
 #include "handshape/formats/json_text.h"
 #include "handshape/formats/pose_json.h"
@@ -223,6 +224,21 @@ Result<Handshape> handshapeByName(const std::string& name, const LibrarySource& 
   return h;
 }
 
+std::optional<HandshapeSequence> movementByName(std::string_view name,
+                                                const LibrarySource& library) {
+  std::optional<HandshapeLibrary> lib;
+  if (!library.files.empty()) {
+    lib = loadLibrary(library);
+    if (!lib) return std::nullopt;
+  }
+  const HandshapeLibrary& l = lib ? *lib : HandshapeLibrary::builtin();
+  Result<const LibraryEntry*> e = l.resolve(name);
+  if (!e || !hasLetterMovement(e.value()->id)) return std::nullopt;
+  Result<HandshapeSequence> seq = letterMovement(e.value()->id, e.value()->handshape);
+  if (!seq) return std::nullopt;
+  return std::move(seq).value();
+}
+
 int runList(const ListSettings& s) {
   const std::optional<HandshapeLibrary> lib = loadLibrary(s.library);
   if (!lib) return kExitBadInput;
@@ -279,6 +295,16 @@ int runShow(const ShowSettings& s) {
                 << " (entry " << m.entry->id << "); showing " << e.value()->id << '\n';
   if (s.entry) {
     print(toJson(*e.value()), s.output);
+    return kExitOk;
+  }
+  // J and Z: the movement that makes the letter, a handshape-sequence/1.
+  if (hasLetterMovement(e.value()->id)) {
+    Result<HandshapeSequence> seq = letterMovement(e.value()->id, e.value()->handshape);
+    if (!seq) {
+      std::cerr << "Error: " << seq.error() << '\n';
+      return kExitBadInput;
+    }
+    print(ordered_json(toJson(seq.value())), s.output);
     return kExitOk;
   }
   Handshape h = e.value()->handshape;

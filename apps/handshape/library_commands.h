@@ -10,6 +10,7 @@
 
 #include "handshape/core/result.h"
 #include "handshape/formats/handshape_json.h"
+#include "handshape/formats/handshape_sequence.h"
 
 #include <CLI/CLI.hpp>
 
@@ -85,6 +86,12 @@ int runReport(const ReportSettings& settings);
 /// The handshape a name resolves to (for `pose --shape`); errors are
 /// "unknown handshape 'xyz'; did you mean: ..." or a library file's.
 Result<Handshape> handshapeByName(const std::string& name, const LibrarySource& library = {});
+
+/// The movement a name's letter is made by (J, Z: animation/
+/// letter_movements.h), as a right-hand sequence; nullopt when the name
+/// resolves to no entry or to one without a movement.
+std::optional<HandshapeSequence> movementByName(std::string_view name,
+                                                const LibrarySource& library = {});
 
 /// Registers list, show, check, solve and report on the app (main.cpp keeps
 /// one line for it) and runs the one that was parsed.

@@ -334,6 +334,8 @@ int run(int argc, char** argv) {
                                                         : LandmarkShape::MediaPipe;
     // Names in `export NAME` and in sequences resolve through the built-in library.
     exp.resolver = [](std::string_view name) { return cli::handshapeByName(std::string(name)); };
+    // `export j`, `export z`: the letter's movement (animation/letter_movements.h).
+    exp.movement = [](std::string_view name) { return cli::movementByName(name); };
     // The procedural hand surface (mesh/hand_mesh.h), built for the export's model.
     exp.mesh_builder = [](const HandModel& m) -> Result<SkinnedMesh> {
       Result<HandMesh> mesh = buildHandMesh(m);

@@ -1,5 +1,6 @@
 #include "handshape/animation/fingerspelling.h"
 
+#include "handshape/animation/letter_movements.h"
 #include "handshape/core/assert.h"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <utility>
 
 namespace handshape {
@@ -78,6 +80,11 @@ Result<Fingerspelling> spell(const HandModel& model, const HandshapeLibrary& lib
   out.sequence.side = s.side;
   out.sequence.interpolation = s.plan ? Interpolation::Monotone : Interpolation::Smooth;
   const double slot = 1.0 / s.letters_per_second;
+  // J and Z are held for their movement (animation/letter_movements.h): each
+  // one's hold lasts the movement, and the letters after it start that much
+  // later (the movement's extra time over an ordinary hold).
+  std::vector<std::optional<HandshapeSequence>> movements;
+  double extra = 0;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     const auto u = static_cast<unsigned char>(c);
@@ -99,13 +106,26 @@ Result<Fingerspelling> spell(const HandModel& model, const HandshapeLibrary& lib
     l.entry = entry.value();
     l.shape_entry = shapeEntry(library, l.entry);
     l.reference = name;
-    l.hold_start = static_cast<double>(i) * slot;
+    l.hold_start = static_cast<double>(i) * slot + extra;
     l.hold_end = l.hold_start + s.hold_fraction * slot;
+    std::optional<HandshapeSequence> movement;
+    if (hasLetterMovement(l.entry->id)) {
+      Result<HandshapeSequence> m = letterMovement(l.entry->id, l.shape_entry->handshape, s.side);
+      HANDSHAPE_ASSERT(m.ok(), "J and Z have movements");
+      movement = std::move(m).value();
+      l.hold_end = l.hold_start + movement->duration();
+      extra += std::max(0.0, movement->duration() - s.hold_fraction * slot);
+    }
+    movements.push_back(std::move(movement));
     out.letters.push_back(l);
   }
   SpelledLetter& last = out.letters.back();
-  last.hold_end = last.hold_start + std::max(s.hold_fraction * slot, s.final_hold_s);
-  if (last.hold_end <= last.hold_start) last.hold_end = last.hold_start + s.hold_fraction * slot;
+  if (movements.back()) {
+    last.hold_end += s.final_hold_s;  // the movement, then the final hold
+  } else {
+    last.hold_end = last.hold_start + std::max(s.hold_fraction * slot, s.final_hold_s);
+    if (last.hold_end <= last.hold_start) last.hold_end = last.hold_start + s.hold_fraction * slot;
+  }
 
   const auto key = [&](const SpelledLetter& l, double time) {
     SequenceKey k;
@@ -117,10 +137,35 @@ Result<Fingerspelling> spell(const HandModel& model, const HandshapeLibrary& lib
     k.reference = l.reference;
     return k;
   };
+  // A movement's keys are inline: each carries its own orientation, which
+  // a reference by name would not keep.
+  const auto movementKey = [&](std::size_t letter, std::size_t index) {
+    const SpelledLetter& l = out.letters[letter];
+    SequenceKey k = movements[letter]->keys[index];
+    k.time += l.hold_start;
+    return k;
+  };
+  // The letter's first and last key (a movement's, or the held letter's).
+  const auto firstKey = [&](std::size_t letter) {
+    return movements[letter] ? movementKey(letter, 0)
+                             : key(out.letters[letter], out.letters[letter].hold_start);
+  };
+  const auto lastKey = [&](std::size_t letter) {
+    if (!movements[letter]) return key(out.letters[letter], out.letters[letter].hold_end);
+    SequenceKey k = movementKey(letter, movements[letter]->keys.size() - 1);
+    k.time = out.letters[letter].hold_end;
+    return k;
+  };
   for (std::size_t i = 0; i < out.letters.size(); ++i) {
     const SpelledLetter& l = out.letters[i];
-    out.sequence.keys.push_back(key(l, l.hold_start));
-    out.sequence.keys.push_back(key(l, l.hold_end));
+    if (movements[i]) {
+      for (std::size_t k = 0; k < movements[i]->keys.size(); ++k)
+        out.sequence.keys.push_back(movementKey(i, k));
+      if (out.sequence.keys.back().time < l.hold_end) out.sequence.keys.push_back(lastKey(i));
+    } else {
+      out.sequence.keys.push_back(key(l, l.hold_start));
+      out.sequence.keys.push_back(key(l, l.hold_end));
+    }
     if (i + 1 == out.letters.size()) break;
     const SpelledLetter& n = out.letters[i + 1];
     const HandshapeControls& a = l.shape_entry->handshape.controls;
@@ -159,18 +204,21 @@ Result<Fingerspelling> spell(const HandModel& model, const HandshapeLibrary& lib
                                          s.planner, initial, s.plan);
     if (!initial.empty() && t.worst_excess_mm > 0)
       t = planTransition(model, a, l.hold_end, b, n.hold_start, allowance, s.planner, {}, s.plan);
-    // Waypoints turn the hand from one letter's orientation to the next's
-    // as the sequence itself would between the two holds.
+    // Waypoints turn (and move) the hand from one letter's orientation (and
+    // position) to the next's as the sequence itself would between the two
+    // holds.
     HandshapeSequence turn;
     turn.interpolation = Interpolation::Smooth;
-    turn.keys = {key(l, l.hold_end), key(n, n.hold_start)};
+    turn.keys = {lastKey(i), firstKey(i + 1)};
     const bool turns = turn.keys[0].handshape.orientation != turn.keys[1].handshape.orientation;
+    const bool moves = turn.hasTrajectory();
     for (const Waypoint& w : t.waypoints) {
       SequenceKey k;
       k.time = w.time;
       k.handshape.controls = w.controls;
       k.handshape.side = s.side;
       if (turns) k.handshape.orientation = sampleOrientation(turn, w.time);
+      if (moves) k.position = samplePosition(turn, w.time);
       out.sequence.keys.push_back(k);
     }
     out.transitions.push_back(std::move(t));

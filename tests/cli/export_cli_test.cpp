@@ -123,6 +123,28 @@ TEST_F(ExportCli, OtherHandMirrorsTheOrientation) {
   EXPECT_NEAR(left.col(2).z(), right.col(2).z(), kTolerance);
 }
 
+// `export j` / `export z`: the letters made by a movement export it as an
+// animation whose forearm node moves (the root trajectory).
+TEST_F(ExportCli, JAndZExportTheirMovement) {
+  for (const char* letter : {"j", "z"}) {
+    const std::string out = path(std::string(letter) + ".gltf");
+    const auto r = runCommand(kCli + " export " + letter + " --no-mesh -o " + shellQuote(out));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto g = nlohmann::json::parse(read(std::string(letter) + ".gltf"));
+    ASSERT_EQ(g["animations"].size(), 1u) << letter;
+    bool moves = false;
+    for (const auto& c : g["animations"][0]["channels"])
+      if (c["target"]["path"] == "translation" &&
+          g["nodes"][c["target"]["node"].get<std::size_t>()]["name"] == "forearm")
+        moves = true;
+    EXPECT_TRUE(moves) << letter;
+  }
+  // I, J's handshape, is still one pose.
+  const auto i = runCommand(kCli + " export i --no-mesh -o " + shellQuote(path("i.gltf")));
+  ASSERT_EQ(i.exit_code, 0) << i.err;
+  EXPECT_FALSE(nlohmann::json::parse(read("i.gltf")).contains("animations"));
+}
+
 TEST_F(ExportCli, LandmarksAreThePosesLandmarksInMetres) {
   const auto pose = runCommand(kCli + " pose " + shellQuote(kSample));
   ASSERT_EQ(pose.exit_code, 0) << pose.err;

@@ -74,6 +74,22 @@ TEST(LibraryCli, ShowResolvesNamesAcrossInventoriesIgnoringCase) {
   EXPECT_EQ(entry["contacts"][0]["a"], "thumb.tip");
 }
 
+// J and Z are made by a movement: `show` prints it as a sequence that reads
+// back (no library needed: its keys are inline), with a root trajectory.
+TEST(LibraryCli, ShowJAndZPrintsTheirMovement) {
+  for (const char* letter : {"j", "Z"}) {
+    const auto r = runCommand(kCli + " show " + letter);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto seq = nlohmann::json::parse(r.out);
+    EXPECT_EQ(seq["format"], "handshape-sequence/1") << letter;
+    ASSERT_GE(seq["keys"].size(), 4u);
+    EXPECT_TRUE(seq["keys"][1].contains("position"));
+    EXPECT_TRUE(seq["keys"][1]["handshape"].contains("orientation"));
+  }
+  const auto entry = nlohmann::json::parse(runCommand(kCli + " show j --entry").out);
+  EXPECT_EQ(entry["same_handshape_as"], "i");
+}
+
 TEST(LibraryCli, UnknownNamesGetSuggestionsOnOneLine) {
   const auto r = runCommand(kCli + " show bent_vv");
   EXPECT_EQ(r.exit_code, 1);

@@ -1,5 +1,6 @@
 #include "handshape/animation/fingerspelling.h"
 
+#include "handshape/animation/letter_movements.h"
 #include "handshape/formats/bvh.h"
 
 #include <gmock/gmock.h>
@@ -86,6 +87,59 @@ TEST(Spell, JAndZUseTheHandshapesOfIAndOne_DigitsTheirNumbers) {
   EXPECT_EQ(sp.letters[3].reference, "number:7");
   EXPECT_EQ(sp.letters[0].shape_entry->handshape.controls,
             library().findId("i")->handshape.controls);
+}
+
+// J and Z are spelled as their movements (animation/letter_movements.h):
+// the hold lasts the movement, the hand moves along its trajectory and turns
+// with its orientations, and the letters after it start later.
+TEST(Spell, JAndZAreTracedByTheirMovements) {
+  const Fingerspelling sp = spelled("ajaz");
+  ASSERT_EQ(sp.letters.size(), 4u);
+  EXPECT_TRUE(sp.sequence.hasTrajectory());
+  const SpelledLetter& j = sp.letters[1];
+  const SpelledLetter& z = sp.letters[3];
+  const HandshapeSequence jm = letterMovement("j", library().findId("i")->handshape).value();
+  const HandshapeSequence zm = letterMovement("z", library().findId("1")->handshape).value();
+  EXPECT_NEAR(j.hold_end - j.hold_start, jm.duration(), 1e-12);
+  // The letter after J starts the J's extra time later than its slot.
+  const double slot = 0.25, hold = 0.4 * slot;
+  EXPECT_NEAR(sp.letters[2].hold_start, 2 * slot + jm.duration() - hold, 1e-12);
+  // During the J the hand is where the movement puts it.
+  for (double u : {0.0, 0.3, 0.5, 0.75}) {
+    const double t = j.hold_start + u;
+    EXPECT_LT((samplePosition(sp.sequence, t) - samplePosition(jm, u)).norm(), 1e-9) << u;
+    EXPECT_LT((sampleOrientation(sp.sequence, t).signerFromPalm() -
+               sampleOrientation(jm, u).signerFromPalm())
+                  .norm(),
+              1e-9)
+        << u;
+  }
+  // A's and the second A's holds are at the origin in the citation form.
+  for (const SpelledLetter* l : {&sp.letters[0], &sp.letters[2]}) {
+    EXPECT_TRUE(samplePosition(sp.sequence, l->hold_start).isZero(1e-12));
+    EXPECT_TRUE(sampleOrientation(sp.sequence, l->hold_end).isCitation());
+  }
+  // Z (the last letter): its corners, then the final hold.
+  for (std::size_t k = 0; k < zm.keys.size(); ++k)
+    EXPECT_LT(
+        (samplePosition(sp.sequence, z.hold_start + zm.keys[k].time) - *zm.keys[k].position).norm(),
+        1e-9);
+  EXPECT_NEAR(z.hold_end, z.hold_start + zm.duration() + 0.4, 1e-12);
+  // Written as JSON and read back, the trajectory and the turns survive.
+  const auto resolver = [](std::string_view name) -> Result<Handshape> {
+    Result<const LibraryEntry*> e = library().resolve(name);
+    if (!e) return Error{e.error()};
+    return e.value()->handshape;
+  };
+  Result<HandshapeSequence> back = handshapeSequenceFromJson(toJson(sp.sequence), resolver);
+  ASSERT_TRUE(back.ok()) << back.error();
+  for (double t = 0; t < sp.sequence.duration(); t += 0.01) {
+    EXPECT_LT((samplePosition(back.value(), t) - samplePosition(sp.sequence, t)).norm(), 1e-9);
+    EXPECT_LT((sampleOrientation(back.value(), t).signerFromPalm() -
+               sampleOrientation(sp.sequence, t).signerFromPalm())
+                  .norm(),
+              1e-9);
+  }
 }
 
 TEST(Spell, UnknownCharactersAndBadSettingsAreErrorsNamingThem) {
