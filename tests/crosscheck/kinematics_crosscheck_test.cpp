@@ -247,6 +247,68 @@ TEST_P(CrossCheck, MujocoAgreesWithARootTransform) {
   }
 }
 
+// The pose seen from the forearm: every body and landmark of `pose` in the
+// frame HandPose::forearm (docs/conventions.md, "Wrist and forearm").
+HandPose inForearmFrame(const HandPose& pose) {
+  const Mat3 back = pose.forearm.rotation.transpose();
+  const Transform to_forearm{back, -(back * pose.forearm.translation)};
+  HandPose out = pose;
+  for (Transform& t : out.bodies) t = to_forearm * t;
+  for (Vec3& p : out.landmarks) p = to_forearm.apply(p);
+  return out;
+}
+
+// Wrist angles (degrees) within each range and up to a quarter of it beyond.
+WristAngles randomWrist(std::mt19937_64& rng, const JointLimits& limits) {
+  const auto in = [&](const RangeDeg& r) {
+    const double margin = 0.25 * (r.max - r.min);
+    return std::uniform_real_distribution<double>(r.min - margin, r.max + margin)(rng);
+  };
+  return {in(limits.wrist_flexion), in(limits.wrist_deviation), in(limits.forearm_rotation)};
+}
+
+// The reference hands with a wrist: KDL's wrist chain in front of its digit
+// chains, MuJoCo's forearm body with three hinges above the palm. Landmarks
+// and bodies in the forearm's frame agree for random wrist angles and
+// controls.
+TEST_P(CrossCheck, BothAgreeInTheForearmFrameForRandomWristAngles) {
+  const HandModel& model = *GetParam();
+  KdlHand kdl(model);
+  MujocoHand mujoco(model, Transform::identity(), /*wrist=*/true);
+  std::mt19937_64 rng(20261224);
+  HandPose ours, kdl_palm, ref;
+  int failures = 0;
+  double largest_move_mm = 0;
+  for (int i = 0; i < kSamples && failures < 5; ++i) {
+    const HandshapeControls c = testing::randomControls(rng, model.limits(), i % 3 ? 0.25 : 0.0);
+    const WristAngles w = randomWrist(rng, model.limits());
+    const JointAngles a = jointAngles(model, c);
+    forwardKinematics(model, a, ours, {.wrist = w});
+    const HandPose seen = inForearmFrame(ours);
+    std::ostringstream context;
+    context << "wrist flexion " << w.flexion << " deviation " << w.deviation << " rotation "
+            << w.forearm_rotation << ", controls " << describe(c);
+
+    mujoco.setJoints(a);
+    mujoco.setWrist(w);
+    mujoco.kinematics();
+    mujoco.read(ref);
+    failures += agrees(seen, ref, true, "MuJoCo, " + context.str()) ? 0 : 1;
+
+    kdl.pose(a, kdl_palm);
+    const Transform wrist = reference::kdlForearmFromPalm(w);
+    for (Transform& t : kdl_palm.bodies) t = wrist * t;
+    for (Vec3& p : kdl_palm.landmarks) p = wrist.apply(p);
+    failures += agrees(seen, kdl_palm, true, "KDL, " + context.str()) ? 0 : 1;
+
+    const std::size_t tip = index(Landmark::MiddleTip);
+    largest_move_mm = std::max(largest_move_mm, (seen.landmarks[tip] - ours.landmarks[tip]).norm());
+  }
+  // The wrist moved the tips a lot, so the agreement is not that of a
+  // straight wrist.
+  EXPECT_GT(largest_move_mm, 100.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Hands, CrossCheck, ::testing::Values(&HandModel::standard(), &smallHand()),
                          [](const ::testing::TestParamInfo<const HandModel*>& hand) {
                            return hand.index == 0 ? std::string("StandardHand")

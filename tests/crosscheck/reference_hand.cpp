@@ -186,17 +186,59 @@ void KdlHand::landmarks(const JointAngles& angles, std::array<Vec3, kLandmarkCou
 }
 
 // ---------------------------------------------------------------------------
+// The wrist in KDL: three revolute joints through the wrist's centre.
+
+KDL::Chain wristChain() {
+  KDL::Chain chain;
+  chain.addSegment(
+      KDL::Segment("wrist_pronation", KDL::Joint("wrist_pronation", KDL::Vector::Zero(),
+                                                 KDL::Vector(0, 0, -1), KDL::Joint::RotAxis)));
+  chain.addSegment(KDL::Segment("wrist_flexion", KDL::Joint("wrist_flexion", KDL::Joint::RotY)));
+  chain.addSegment(
+      KDL::Segment("wrist_deviation", KDL::Joint("wrist_deviation", KDL::Vector::Zero(),
+                                                 KDL::Vector(-1, 0, 0), KDL::Joint::RotAxis)));
+  return chain;
+}
+
+Transform kdlForearmFromPalm(const WristAngles& wrist) {
+  static const KDL::Chain chain = wristChain();
+  KDL::ChainFkSolverPos_recursive solver(chain);
+  KDL::JntArray q(3);
+  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  q(0) = wrist.forearm_rotation * kRad;
+  q(1) = wrist.flexion * kRad;
+  q(2) = wrist.deviation * kRad;
+  KDL::Frame f;
+  const int status = solver.JntToCart(q, f);
+  HANDSHAPE_ASSERT(status >= 0, "KDL could not solve the wrist chain");
+  return {toMat3(f.M), toVec3(f.p)};
+}
+
+// ---------------------------------------------------------------------------
 // MuJoCo: hinges in one body compose intrinsically in document order, each
 // about its axis in the frame the previous ones produced.
 
-std::string MujocoHand::mjcf(const HandModel& model, const Transform& root) {
+std::string MujocoHand::mjcf(const HandModel& model, const Transform& root, bool wrist) {
   const Quat root_q(root.rotation);
   std::string x;
   x += "<mujoco model=\"handshape\">\n";
   x += "  <compiler angle=\"radian\"/>\n";
   x += "  <worldbody>\n";
-  x += "    <body name=\"palm\" pos=\"" + vec(root.translation) + "\" quat=\"" + num(root_q.w()) +
-       " " + num(root_q.x()) + " " + num(root_q.y()) + " " + num(root_q.z()) + "\">\n";
+  const std::string placed = "pos=\"" + vec(root.translation) + "\" quat=\"" + num(root_q.w()) +
+                             " " + num(root_q.x()) + " " + num(root_q.y()) + " " + num(root_q.z()) +
+                             "\"";
+  if (wrist) {
+    // The forearm at the root; the palm turned by the wrist's three hinges
+    // about the wrist's centre (the palm's origin).
+    x += "    <body name=\"forearm\" " + placed + ">\n";
+    x += "    <body name=\"palm\">\n";
+    x += "      " + std::string(kInertial) + "\n";
+    x += "      <joint name=\"wrist_pronation\" type=\"hinge\" axis=\"0 0 -1\"/>\n";
+    x += "      <joint name=\"wrist_flexion\" type=\"hinge\" axis=\"0 1 0\"/>\n";
+    x += "      <joint name=\"wrist_deviation\" type=\"hinge\" axis=\"-1 0 0\"/>\n";
+  } else {
+    x += "    <body name=\"palm\" " + placed + ">\n";
+  }
   x += "      <site name=\"wrist\"/>\n";
   for (int d = 0; d < kDigitCount; ++d) {
     const std::string n = digitName(d);
@@ -248,13 +290,14 @@ std::string MujocoHand::mjcf(const HandModel& model, const Transform& root) {
     x += "      </body>\n";
   }
   x += "    </body>\n";
+  if (wrist) x += "    </body>\n";
   x += "  </worldbody>\n";
   x += "</mujoco>\n";
   return x;
 }
 
-MujocoHand::MujocoHand(const HandModel& model, const Transform& root) {
-  const std::string xml = mjcf(model, root);
+MujocoHand::MujocoHand(const HandModel& model, const Transform& root, bool wrist) {
+  const std::string xml = mjcf(model, root, wrist);
   // mjVFS holds fixed-size name tables (about 2 MB): keep it off the stack.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -288,7 +331,14 @@ MujocoHand::MujocoHand(const HandModel& model, const Transform& root) {
     body_id_[b] = id(mjOBJ_BODY, name);
     frame_site_id_[b] = mj_name2id(model_, mjOBJ_SITE, (name + "_frame").c_str());
   }
-  HANDSHAPE_ASSERT(model_->nq == kDigitCount * kHingesPerDigit, "one qpos per hinge");
+  if (wrist) {
+    const std::array<const char*, 3> names = {"wrist_pronation", "wrist_flexion",
+                                              "wrist_deviation"};
+    for (std::size_t k = 0; k < names.size(); ++k)
+      wrist_qpos_address_[k] = model_->jnt_qposadr[id(mjOBJ_JOINT, names[k])];
+  }
+  HANDSHAPE_ASSERT(model_->nq == kDigitCount * kHingesPerDigit + (wrist ? 3 : 0),
+                   "one qpos per hinge");
 }
 
 MujocoHand::~MujocoHand() {
@@ -302,6 +352,14 @@ void MujocoHand::setJoints(const JointAngles& angles) {
     for (int i = 0; i < kHingesPerDigit; ++i)
       data_->qpos[qpos_address_[at(d * kHingesPerDigit + i)]] = h[at(i)];
   }
+}
+
+void MujocoHand::setWrist(const WristAngles& wrist) {
+  HANDSHAPE_ASSERT(wrist_qpos_address_[0] >= 0, "this MuJoCo hand has no wrist");
+  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  data_->qpos[wrist_qpos_address_[0]] = wrist.forearm_rotation * kRad;
+  data_->qpos[wrist_qpos_address_[1]] = wrist.flexion * kRad;
+  data_->qpos[wrist_qpos_address_[2]] = wrist.deviation * kRad;
 }
 
 void MujocoHand::kinematics() { mj_kinematics(model_, data_); }

@@ -49,6 +49,16 @@ DigitHinges digitHinges(const JointAngles& angles, int digit);
 /// Hinge names, "<digit>_<hinge>", e.g. "thumb_cmc_bend", "index_pip".
 std::string hingeName(int digit, int hinge);
 
+/// The wrist as a KDL::Chain, forearm → palm, of three revolute joints in
+/// the ISB's order (docs/conventions.md, "Wrist and forearm"): about the
+/// forearm's -z (pronation), then y (flexion), then -x (deviation), each
+/// about the axis the previous ones moved. Built from the convention's words
+/// alone, not from forearmFromPalm.
+KDL::Chain wristChain();
+/// The palm's frame in the forearm's for `wrist` (degrees), by KDL's
+/// ChainFkSolverPos_recursive over wristChain().
+Transform kdlForearmFromPalm(const WristAngles& wrist);
+
 /// The hand as a KDL::Tree rooted at the palm, with one KDL::Chain per digit
 /// (palm → tip) solved by ChainFkSolverPos_recursive. Right hand, palm frame.
 /// Not copyable or movable: the solvers hold references to the chains.
@@ -81,16 +91,24 @@ class KdlHand {
 /// evaluated by mj_kinematics. Right hand; the palm body sits at `root`.
 class MujocoHand {
  public:
-  explicit MujocoHand(const HandModel& model, const Transform& root = Transform::identity());
+  /// With `wrist`, a forearm body sits at `root` and the palm hangs from it
+  /// by three hinges (pronation about -z, flexion about y, deviation about
+  /// -x, composed in document order): then every frame MuJoCo gives is in
+  /// the forearm's frame. Without, the palm sits at `root` (the benchmarks'
+  /// hand).
+  explicit MujocoHand(const HandModel& model, const Transform& root = Transform::identity(),
+                      bool wrist = false);
   ~MujocoHand();
   MujocoHand(const MujocoHand&) = delete;
   MujocoHand& operator=(const MujocoHand&) = delete;
 
   /// The MJCF document for a model (angles in radians, lengths in mm).
-  static std::string mjcf(const HandModel& model, const Transform& root);
+  static std::string mjcf(const HandModel& model, const Transform& root, bool wrist = false);
 
   /// Writes the hinge values into qpos.
   void setJoints(const JointAngles& angles);
+  /// Writes the wrist's hinges (degrees in; the hand must have a wrist).
+  void setWrist(const WristAngles& wrist);
   /// mj_kinematics: body, site and geom frames from qpos.
   void kinematics();
   /// Reads the bodies (xpos, and xmat or the frame sites' xmat) and the
@@ -108,6 +126,7 @@ class MujocoHand {
   std::array<int, kBodyCount> body_id_{};
   std::array<int, kBodyCount> frame_site_id_{};  // site carrying the body's frame, or -1
   std::array<int, kDigitCount> tip_site_id_{};
+  std::array<int, 3> wrist_qpos_address_{-1, -1, -1};  // pronation, flexion, deviation
 };
 
 }  // namespace handshape::reference
