@@ -101,7 +101,8 @@ export class HandView {
   }
 
   /// Loads the skinned hand of one side from `url` (a GLB whose skin joints
-  /// are the 16 bodies in model order, bound in the neutral handshape).
+  /// are the 16 bodies in model order, bound in the neutral handshape, then
+  /// the forearm, which carries no vertex: docs/file_formats.md, "glTF").
   /// Resolves to true once it is shown, false if it could not be loaded (the
   /// capsules stay).
   async loadSkinnedHand(side, url) {
@@ -114,7 +115,7 @@ export class HandView {
     }
     let mesh = null;
     gltf.scene.traverse(o => { if (o.isSkinnedMesh && !mesh) mesh = o; });
-    if (!mesh || mesh.skeleton.bones.length !== this.model.bodyCount) return false;
+    if (!mesh || mesh.skeleton.bones.length < this.model.bodyCount) return false;
     // Bind: bone b's world matrix is set each pose to
     //   P_b · N_b⁻¹ · F · W_b,
     // where P_b is the body's transform now and N_b in the neutral handshape
@@ -129,7 +130,9 @@ export class HandView {
     // glTF is y-up: the file's (x, y, z) are the palm frame's (y, z, x), in
     // metres (formats/gltf.cpp, palmToYUp).
     fileToPalm.transpose().premultiply(new THREE.Matrix4().makeScale(1000, 1000, 1000));
-    const bones = mesh.skeleton.bones;
+    // The bodies' bones; the forearm's stays where the file put it (no vertex
+    // follows it).
+    const bones = mesh.skeleton.bones.slice(0, this.model.bodyCount);
     const fromNeutral = [];
     for (let b = 0; b < bones.length; ++b) {
       const n = this.bodyMatrix(neutral.bodies, b);
