@@ -2,17 +2,20 @@
 // Fingerspelling: text → a timed handshape-sequence/1 (docs/animation.md).
 //
 // Each character is one letter of the handshape library (A-Z by their
-// "letter" names, 0-9 by their "number" names). J and Z are spelled with
-// their handshapes, I and 1, without their movements until the model has a
-// wrist (docs/animation.md, "What is not modelled").
+// "letter" names, 0-9 by their "number" names). J and Z are traced by their
+// movements (animation/letter_movements.h; docs/animation.md, "J and Z"),
+// with their handshapes, I and 1.
 //
 // Timing: every letter has a slot of 1 / letters_per_second seconds, of which
 // hold_fraction is spent holding the letter's exact key pose and the rest
 // moving to the next; the last letter is held for max(the slot's hold,
-// final_hold_s). Transitions are planned (animation/transition_planner.h) so
-// that no capsules interpenetrate. A double letter (LL, SS) is re-formed: the
-// hand relaxes part of the way toward a lax hand between the two holds and
-// closes again, Lifeprint's "relax and reform" (docs/animation.md).
+// final_hold_s). A J or Z is "held" for its whole movement (then, if last,
+// final_hold_s more), and every letter after it starts later by the
+// movement's time beyond an ordinary hold. Transitions are planned
+// (animation/transition_planner.h) so that no capsules interpenetrate. A
+// double letter (LL, SS) is re-formed: the hand relaxes part of the way
+// toward a lax hand between the two holds and closes again, Lifeprint's
+// "relax and reform" (docs/animation.md).
 
 #include "handshape/animation/transition_planner.h"
 #include "handshape/core/result.h"
@@ -60,7 +63,7 @@ struct SpelledLetter {
   const LibraryEntry* shape_entry = nullptr;  ///< whose handshape and contacts it uses ("i")
   std::string reference;                      ///< the name it resolved: "letter:j", "number:7"
   double hold_start = 0;                      ///< seconds
-  double hold_end = 0;
+  double hold_end = 0;  ///< for J and Z, the end of the movement (and of the final hold)
 };
 
 /// A spelled text: the sequence to export and how it was made.
