@@ -12,12 +12,14 @@
 // glTF positions are metres, BVH centimetres, both in the Y-up file axes of
 // formats/axes.h. Usage: export_fixtures OUTDIR
 
+#include "handshape/animation/letter_movements.h"
 #include "handshape/core/file_io.h"
 #include "handshape/formats/axes.h"
 #include "handshape/formats/bvh.h"
 #include "handshape/formats/gltf.h"
 #include "handshape/formats/handshape_sequence.h"
 #include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/library/handshape_library.h"
 #include "handshape/mesh/bone_box_mesh.h"
 
 #include <nlohmann/json.hpp>
@@ -115,10 +117,13 @@ std::vector<Vec3> skin(const SkinnedMesh& mesh, const HandPose& bind, const Hand
 }
 
 // `orientation` holds the hand (and places the forearm behind it) as the
-// exporters do (heldPoseOptions); the default is the citation form.
+// exporters do (heldPoseOptions); the default is the citation form. With
+// `moving`, the orientation and the root trajectory are that sequence's at
+// each time instead.
 json expectedFor(const HandModel& model, const std::vector<HandshapeControls>& controls,
                  const std::vector<double>& times, Side side, double scale, const SkinnedMesh* mesh,
-                 const HandOrientation& orientation = {}) {
+                 const HandOrientation& orientation = {},
+                 const HandshapeSequence* moving = nullptr) {
   const Mat3 a = palmToYUp();
   HandPose bind;
   poseFromControls(model, HandshapeControls{}, bind, nullptr, {.side = side});
@@ -126,9 +131,13 @@ json expectedFor(const HandModel& model, const std::vector<HandshapeControls>& c
   for (std::size_t b = 0; b < kBodyCount; ++b) bones[std::string(kBodyNames[b])] = json::array();
   bones["forearm"] = json::array();
   for (const char* t : kTipNames) tips[t] = json::array();
-  for (const HandshapeControls& c : controls) {
+  for (std::size_t k = 0; k < controls.size(); ++k) {
+    const HandshapeControls& c = controls[k];
     HandPose pose;
-    poseFromControls(model, c, pose, nullptr, heldPoseOptions(model, side, orientation));
+    poseFromControls(model, c, pose, nullptr,
+                     moving ? heldPoseOptions(model, side, sampleOrientation(*moving, times[k]),
+                                              samplePosition(*moving, times[k]))
+                            : heldPoseOptions(model, side, orientation));
     bones["forearm"].push_back(vec(a * pose.forearm.translation * scale));
     for (std::size_t b = 0; b < kBodyCount; ++b)
       bones[std::string(kBodyNames[b])].push_back(vec(a * pose.bodies[b].translation * scale));
@@ -199,6 +208,34 @@ int run(const std::filesystem::path& dir) {
       e["file"] = file;
       e["kind"] = "gltf";
       e["animated"] = false;
+      files.push_back(e);
+    }
+    // J, a movement (animation/letter_movements.h): the forearm's rotation
+    // and translation animated (the root trajectory).
+    {
+      Handshape i = HandshapeLibrary::builtin().findId("i")->handshape;
+      const HandshapeSequence j = letterMovement("j", i, side).value();
+      // Checked at the 24 fps grid only (each one a sample of the file), so
+      // that Blender evaluates whole frames; J's keys at 0.3 and 0.55 s are
+      // off the grid.
+      std::vector<double> times;
+      for (double t : animationTimes(j, kFps))
+        if (std::abs(t * kFps - std::round(t * kFps)) < 1e-9) times.push_back(t);
+      std::vector<HandshapeControls> controls;
+      for (double t : times) controls.push_back(sampleControls(model, j, t));
+      const std::string file = "j_" + s + ".glb";
+      Result<GltfFile> g = gltfFromSequence(model, j, &boxes, {.fps = kFps});
+      if (!g) {
+        std::cerr << file << ": " << g.error() << '\n';
+        return 1;
+      }
+      ok = write(dir / file, g.value().bytes) && ok;
+      const SkinnedMesh bound = meshFor(boxes, side);
+      json e = expectedFor(model, controls, times, side, 1e-3, &bound, {}, &j);
+      e["file"] = file;
+      e["kind"] = "gltf";
+      e["animated"] = true;
+      e["tracks"] = 18;  // 17 rotations and the forearm's translation
       files.push_back(e);
     }
     // A sequence: LINEAR and STEP animations, and a skeleton without a mesh.

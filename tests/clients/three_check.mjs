@@ -49,7 +49,10 @@ for (const e of expected.files.filter((f) => f.kind === 'gltf')) {
   if (e.animated) {
     if (gltf.animations.length !== 1) problems.push(`${gltf.animations.length} animations`);
     clip = gltf.animations[0];
-    if (clip.tracks.length !== 17) problems.push(`${clip.tracks.length} tracks, expected 17`);
+    // 17 rotations (the bodies and the forearm), and the forearm's
+    // translation when the sequence has a root trajectory.
+    const tracks = e.tracks ?? 17;
+    if (clip.tracks.length !== tracks) problems.push(`${clip.tracks.length} tracks, expected ${tracks}`);
     mixer = new THREE.AnimationMixer(gltf.scene);
     const action = mixer.clipAction(clip);
     action.setLoop(THREE.LoopOnce);
