@@ -17,6 +17,8 @@
 
 #include "handshape/controls/orientation.h"
 #include "handshape/core/math.h"
+#include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/model/hand_model.h"
 
 namespace handshape {
 
@@ -36,6 +38,19 @@ inline Mat3 palmToYUp() {
 /// docs/conventions.md, "Orientation"). Identity for the citation form.
 inline Transform orientationRoot(const HandOrientation& orientation) {
   return {palmToYUp().transpose() * orientation.signerFromPalm(), Vec3::Zero()};
+}
+
+/// The pose options of a hand held as `orientation` says, for the exporters:
+/// the root of orientationRoot, moved so that the wrist's centre is at
+/// `position` (the signer's space, mm: the files' axes), and the wrist's
+/// angles clamped to the model's ranges (clampWrist), which place
+/// HandPose::forearm behind the palm.
+inline PoseOptions heldPoseOptions(const HandModel& model, Side side,
+                                   const HandOrientation& orientation,
+                                   const Vec3& position = Vec3::Zero()) {
+  Transform root = orientationRoot(orientation);
+  root.translation = palmToYUp().transpose() * position;
+  return {.side = side, .root = root, .wrist = clampWrist(model.limits(), orientation.wrist)};
 }
 
 }  // namespace handshape
