@@ -300,18 +300,7 @@ constexpr std::string_view kTokenCookie = "handshape_studio_token";
 std::string requestToken(const httplib::Request& req) {
   const std::string auth = req.get_header_value("Authorization");
   if (auth.starts_with("Bearer ")) return auth.substr(7);
-  const std::string cookies = req.get_header_value("Cookie");
-  for (std::size_t start = 0; start < cookies.size();) {
-    std::size_t end = cookies.find(';', start);
-    if (end == std::string::npos) end = cookies.size();
-    std::string_view item(cookies.data() + start, end - start);
-    while (item.starts_with(' ')) item.remove_prefix(1);
-    if (item.starts_with(kTokenCookie) && item.size() > kTokenCookie.size() &&
-        item[kTokenCookie.size()] == '=')
-      return std::string(item.substr(kTokenCookie.size() + 1));
-    start = end + 1;
-  }
-  return {};
+  return studio_detail::cookieValue(req, kTokenCookie);
 }
 
 bool changesState(const std::string& method) {
