@@ -158,7 +158,7 @@ class Studio {
         this.left = r.value === 'left' && r.checked;
         this.update();
       });
-    for (const b of document.querySelectorAll('[data-view]')) b.onclick = () => this.view.setView(b.dataset.view);
+    for (const b of document.querySelectorAll('[data-view]')) b.onclick = () => this.view.setView(b.dataset.view, this.model.pose(this.values, this.left).landmarks);
     document.addEventListener('keydown', e => {
       if (!(e.ctrlKey || e.metaKey) || e.key.toLowerCase() !== 'z') return;
       if (e.target.matches('input[type=text], input:not([type]), textarea, input[type=search]')) return;
@@ -302,6 +302,7 @@ class Studio {
     this.left = h.hand === 'left';
     document.querySelector(`input[name=hand][value=${this.left ? 'left' : 'right'}]`).checked = true;
     this.update();
+    this.view.frame(this.model.pose(this.values, this.left).landmarks);
   }
 
   // ---- feedback ----

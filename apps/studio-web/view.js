@@ -30,6 +30,10 @@ function radii(info) {
   return r;
 }
 
+// Framing (frame): room around the landmarks, mm, about a finger's thickness
+// (the landmarks are on the bones' axes, the skin is around them).
+const FRAME_MARGIN_MM = 15;
+
 export class HandView {
   constructor(holder, model) {
     this.model = model;
@@ -227,7 +231,31 @@ export class HandView {
     this.requestRender();
   }
 
-  setView(name) {
+  /// Frames the hand: the camera keeps its direction and moves so that the
+  /// sphere around `landmarks` (21 × 3, mm, palm frame), with a finger's
+  /// thickness to spare, fills the view. A fist is then as large as a flat
+  /// hand, not a small shape low in the picture. Called when a whole
+  /// handshape is loaded and by the view presets, not while a slider moves
+  /// (the hand must stay still under the signer's hand).
+  frame(landmarks) {
+    const pts = [];
+    for (let i = 0; i + 2 < landmarks.length; i += 3) pts.push(new THREE.Vector3(landmarks[i], landmarks[i + 1], landmarks[i + 2]));
+    const box = new THREE.Box3().setFromPoints(pts);
+    const centre = box.getCenter(new THREE.Vector3());
+    const radius = Math.max(...pts.map(p => p.distanceTo(centre))) + FRAME_MARGIN_MM;
+    const vertical = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+    const half = Math.min(vertical, Math.atan(Math.tan(vertical) * this.camera.aspect));
+    const dir = this.camera.position.clone().sub(this.controls.target).normalize();
+    this.controls.target.copy(centre);
+    this.camera.position.copy(centre).addScaledVector(dir, radius / Math.sin(half));
+    this.camera.lookAt(centre);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /// A preset direction (signer, palm, side, top); with `landmarks`, framed
+  /// on them (frame).
+  setView(name, landmarks) {
     const d = 400, t = this.controls.target;
     const dirs = { signer: [1, 0.35, 0.25], palm: [1, 0, 0], side: [0, 1, 0.05], top: [0.05, 0, 1] };
     const v = new THREE.Vector3(...(dirs[name] || dirs.signer)).normalize().multiplyScalar(d);
@@ -235,6 +263,7 @@ export class HandView {
     this.camera.position.copy(t).add(v);
     this.camera.lookAt(t);
     this.controls.update();
+    if (landmarks) this.frame(landmarks);
     this.requestRender();
   }
 

@@ -345,6 +345,39 @@ describe('handshape studio in the browser', () => {
     await page.close();
   });
 
+  test('a picked handshape is framed: a fist fills the view as a flat hand does', async () => {
+    const page = await openStudio(browser.context, studio.url);
+    // The hand's share of the canvas: pixels that are not the background.
+    const coverage = () => page.evaluate(async () => {
+      await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+      const c = document.querySelector('#canvas-holder canvas');
+      const g = new OffscreenCanvas(c.width, c.height).getContext('2d');
+      g.drawImage(c, 0, 0);
+      const d = g.getImageData(0, 0, c.width, c.height).data;
+      let hand = 0, ys = 0;
+      for (let i = 0; i < d.length; i += 4)
+        if (Math.abs(d[i] - 0xf2) + Math.abs(d[i + 1] - 0xf1) + Math.abs(d[i + 2] - 0xee) > 30) { ++hand; ys += Math.floor(i / 4 / c.width); }
+      return { fraction: hand / (d.length / 4), centreY: ys / hand / c.height };
+    });
+    await page.fill('#library-search', 's');
+    await page.click('[data-library="s"]');
+    const fist = await coverage();
+    await page.fill('#library-search', 'b');
+    await page.click('[data-library="b"]');
+    const flat = await coverage();
+    // Without framing the fist sits low in the picture (its centre at about
+    // 0.7 of the height); framed, it is near the middle and not small.
+    assert.ok(fist.fraction > 0.55 * flat.fraction, `fist ${fist.fraction}, flat ${flat.fraction}`);
+    assert.ok(Math.abs(fist.centreY - 0.5) < 0.12, `the fist's centre at ${fist.centreY} of the height`);
+    // Moving a slider does not move the camera.
+    const target = () => page.evaluate(() => window.studio.then(s => s.view.controls.target.toArray()));
+    const before = await target();
+    await typeControl(page, 'index.bend', 60);
+    assert.deepEqual(await target(), before);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
   test('picking a library handshape sets every control', async () => {
     const page = await openStudio(browser.context, studio.url);
     const start = await shot(page);
