@@ -38,8 +38,12 @@ extern "C" void onSignal(int) { g_stop = 1; }
 StudioHooks libraryHooks() {
   StudioHooks hooks;
   const HandshapeLibrary& library = HandshapeLibrary::builtin();
-  for (const LibraryEntry& e : library.entries())
-    hooks.library.push_back({e.id, e.displayName(), e.description, e.handshape});
+  for (const LibraryEntry& e : library.entries()) {
+    std::vector<std::pair<std::string, std::string>> names;
+    for (const EntryName& n : e.names) names.emplace_back(name(n.inventory), n.name);
+    hooks.library.push_back(
+        {e.id, e.displayName(), e.description, e.handshape, e.group, std::move(names)});
+  }
   hooks.library_metric = [](const HandshapeControls& a, const HandshapeControls& b) {
     return handshapeDistance(HandModel::standard(), a, b).mean_mm;
   };

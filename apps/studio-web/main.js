@@ -551,7 +551,9 @@ class Studio {
       b.type = 'button';
       b.dataset.library = e.id;
       // The model's own name and id on hover, so docs and the CLI still match.
-      b.title = `${e.display}${e.id !== e.display ? ` (${e.id})` : ''}${e.description ? `: ${e.description}` : ''}`;
+      const also = inventoryNames(e);
+      b.title = `${e.display}${e.id !== e.display ? ` (${e.id})` : ''}${also ? ` — ${also}` : ''}` +
+        `${e.description ? `\n${e.description}` : ''}`;
       if (e.thumbnail) {
         const img = document.createElement('img');
         img.src = e.thumbnail;
@@ -832,10 +834,20 @@ function signerName(name) {
   if (/^\d+$/.test(name)) return name;
   return name.split('_').map(w => (w.length === 1 || w === 'ily' ? w.toUpperCase() : w)).join(' ');
 }
+// The picker's section: the library's own group when the server names it
+// (GET /api/library), else from the name's shape.
+const GROUP_INDEX = { alphabet: 0, numbers: 1 };
 function signerEntry(e) {
   const display = signerName(e.name || e.id);
-  const group = /^[A-Z]$/.test(display) ? 0 : /^\d+$/.test(display) ? 1 : 2;
+  const group = e.group ? (GROUP_INDEX[e.group] ?? 2) : /^[A-Z]$/.test(display) ? 0 : /^\d+$/.test(display) ? 1 : 2;
   return { ...e, display, group, key: display.toLowerCase() };
+}
+// An entry's names in the inventories a transcriber knows, for its hover
+// text: "ASL-LEX closed_b · SLPAA B1 · HamNoSys hamflathand hamthumbacrossmod".
+const INVENTORY_LABELS = { 'asl-lex': 'ASL-LEX', slpaa: 'SLPAA', hamnosys: 'HamNoSys', common: 'also' };
+function inventoryNames(e) {
+  return (e.names || []).filter(n => INVENTORY_LABELS[n.inventory])
+    .map(n => `${INVENTORY_LABELS[n.inventory]} ${n.name}`).join(' · ');
 }
 
 function escapeHtml(s) {

@@ -613,8 +613,13 @@ struct StudioServer::Impl {
 
   // ---- API ----
   json libraryJson(const LibraryShape& e) const {
+    json names = json::array();
+    for (const auto& [inventory, name] : e.names)
+      names.push_back({{"inventory", inventory}, {"name", name}});
     return {{"id", e.id},
             {"name", e.name},
+            {"group", e.group},
+            {"names", std::move(names)},
             {"description", e.description},
             {"handshape", toJson(e.shape)},
             {"thumbnail",

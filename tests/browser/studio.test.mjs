@@ -218,9 +218,13 @@ describe('handshape studio in the browser', () => {
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
     const list = page.locator('#library-list');
     const names = await list.locator('button .name').allTextContents();
-    // Letters, then numbers, then the other shapes, their names as words.
-    const kind = n => (/^[A-Z]$/.test(n) ? 0 : /^\d+$/.test(n) ? 1 : 2);
-    for (let i = 1; i < names.length; ++i) assert.ok(kind(names[i - 1]) <= kind(names[i]), `${names[i - 1]} before ${names[i]}`);
+    const ids = await list.locator('button').evaluateAll(bs => bs.map(b => b.dataset.library));
+    // The library's groups in order, letters, then numbers, then the other
+    // shapes, their names as words.
+    const groupOf = new Map(entries.map(e => [e.id, e.group]));
+    const kind = id => ({ alphabet: 0, numbers: 1 }[groupOf.get(id)] ?? 2);
+    for (let i = 1; i < ids.length; ++i) assert.ok(kind(ids[i - 1]) <= kind(ids[i]), `${names[i - 1]} before ${names[i]}`);
+    assert.ok(names.filter((n, i) => kind(ids[i]) === 1).every(n => /^\d+$/.test(n)), 'numbers are numbers');
     assert.equal(names[0], 'A');
     assert.deepEqual(names.filter(n => n.includes('_')), [], 'no ids with underscores as names');
     if (entries.some(e => e.id === 'open_b')) {
@@ -243,6 +247,9 @@ describe('handshape studio in the browser', () => {
       }).length;
     });
     assert.ok(inView >= Math.min(16, entries.length + 1), `${inView} entries in view`);
+    // The inventories' names on hover: B is ASL-LEX's closed_b and SLPAA's B1.
+    if (entries.some(e => e.id === 'b'))
+      assert.match(await page.getAttribute('[data-library="b"]', 'title'), /ASL-LEX closed_b · SLPAA B1/);
     // ... and Import, Export and Save are in view too, without scrolling.
     for (const sel of ['label.file', '#exchange-panel a', '#save'])
       assert.ok((await page.locator(sel).first().boundingBox()).y + 20 <= 900, `${sel} above the fold`);

@@ -36,6 +36,12 @@ struct LibraryShape {
   std::string name;         ///< what a person reads: "B", "bent V"
   std::string description;  ///< plain English, optional
   Handshape shape;
+  /// The entry's group, for the picker's sections: "alphabet", "numbers",
+  /// "phonological"; empty when unknown.
+  std::string group{};
+  /// Its names in each inventory, for the picker's hover text: {"asl-lex",
+  /// "closed_b"}, {"slpaa", "B1"}, {"hamnosys", "hamflathand ..."}.
+  std::vector<std::pair<std::string, std::string>> names{};
 };
 
 /// What the page's Spell box asks for (POST /api/spell, docs/studio.md,

@@ -48,8 +48,19 @@ HandshapeControls fist() {
 }
 
 std::vector<LibraryShape> testLibrary() {
-  LibraryShape b{"b", "B", "flat hand", {}};
-  LibraryShape s{"s", "S", "fist", {"S", Side::Right, fist()}};
+  LibraryShape b;
+  b.id = "b";
+  b.name = "B";
+  b.description = "flat hand";
+  b.group = "alphabet";
+  b.names = {{"letter", "B"}, {"slpaa", "B1"}};
+  LibraryShape s;
+  s.id = "s";
+  s.name = "S";
+  s.description = "fist";
+  s.shape = {"S", Side::Right, fist()};
+  s.group = "alphabet";
+  s.names = {{"letter", "S"}};
   return {b, s};
 }
 
@@ -271,6 +282,10 @@ TEST_F(StudioApi, LibraryListsEveryEntryWithItsHandshape) {
   ASSERT_EQ(lib.status, 200);
   ASSERT_EQ(lib.body["entries"].size(), 2u);
   EXPECT_EQ(lib.body["entries"][1]["name"], "S");
+  EXPECT_EQ(lib.body["entries"][0]["group"], "alphabet");
+  EXPECT_EQ(lib.body["entries"][0]["names"],
+            json::parse(
+                R"([{"inventory": "letter", "name": "B"}, {"inventory": "slpaa", "name": "B1"}])"));
   Result<Handshape> s = handshapeFromJson(lib.body["entries"][1]["handshape"]);
   ASSERT_TRUE(s.ok()) << s.error();
   EXPECT_EQ(s.value().controls, fist());
