@@ -4,6 +4,7 @@
 
 #include "handshape/controls/controls.h"
 
+#include "handshape/controls/correlations.h"
 #include "handshape/core/assert.h"
 #include "handshape/core/math.h"
 
@@ -13,15 +14,6 @@
 
 namespace handshape {
 namespace {
-
-// §3.3 [Rijpk91]: in hooking actions the DIP bends about 2/3 as far as the PIP.
-constexpr double kDipPerPip = 2.0 / 3.0;
-// §3.2: the opposition twist "begins when the thumb is spread by approximately
-// 60% of its range" and is scaled down "where the bend angle θ of the thumb is
-// less than about 20°". The scale is the linear ramp clamp(θ / 20°, 0, 1)
-// (docs/model.md, "Controls and correlations"); its kink at 20° is harmless for posing.
-constexpr double kThumbTwistOnsetFraction = 0.6;
-constexpr double kThumbTwistFullBendDeg = 20.0;
 
 constexpr std::array<std::string_view, kControlCount> kControlNames = {
     "thumb.spread", "thumb.bend",    "thumb.mcp",   "thumb.ip",    "index.spread", "index.bend",
@@ -129,16 +121,6 @@ void set(HandshapeControls& controls, Control c, double value) {
 
 namespace {
 
-// The twist per degree of spread on each side of 0 (§3.1, below): two
-// divisions that jointAngles does once for the four fingers.
-struct SpreadTwistRates {
-  double positive, negative;
-};
-SpreadTwistRates spreadTwistRates(const JointLimits& limits) {
-  return {limits.finger_spread_twist_max / limits.finger_mcp_spread.max,
-          limits.finger_spread_twist_max / -limits.finger_mcp_spread.min};
-}
-
 inline FingerJoints fingerJointsWith(const JointLimits& limits, const SpreadTwistRates& rates,
                                      const FingerControls& c) {
   FingerJoints j;
@@ -176,7 +158,7 @@ ThumbJoints thumbJoints(const JointLimits& limits, const ThumbControls& c) {
   j.cmc_bend = toRadians(c.bend);
   j.cmc_spread = toRadians(c.spread);
   const RangeDeg& phi = limits.thumb_cmc_spread;
-  const double onset = phi.min + kThumbTwistOnsetFraction * phi.span();  // 58° by default
+  const double onset = thumbTwistOnsetDeg(limits);  // 58° by default
   const double spread_factor = clamp01((c.spread - onset) / (phi.max - onset));
   const double bend_factor = clamp01(c.bend / kThumbTwistFullBendDeg);
   j.cmc_twist = toRadians(limits.thumb_cmc_twist.min +

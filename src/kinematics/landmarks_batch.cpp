@@ -23,6 +23,7 @@
 // tests/support/tolerances.h (a few 1e-4 mm at worst by estimate, 3.3e-5 mm
 // measured; the test allows 1e-3 mm).
 
+#include "handshape/controls/correlations.h"
 #include "handshape/core/assert.h"
 #include "handshape/kinematics/forward_kinematics.h"
 
@@ -62,10 +63,6 @@ namespace {
 constexpr std::size_t kBlock = 16;
 constexpr std::size_t kCoordinates = 3 * kLandmarkCount;  // 63 floats per pose
 constexpr float kDegToRadF = static_cast<float>(kDegToRad);
-// The same constants as controls.cpp (§3.2, §3.3).
-constexpr double kDipPerPip = 2.0 / 3.0;
-constexpr double kThumbTwistOnsetFraction = 0.6;
-constexpr double kThumbTwistFullBendDeg = 20.0;
 
 // Everything the block loop needs from the model, as floats, computed once
 // per call.
@@ -100,8 +97,9 @@ BatchConstants batchConstants(const HandModel& model) {
     k.hi[static_cast<std::size_t>(i)] = r.max;
   }
   auto f = [](double v) { return static_cast<float>(v); };
-  k.twist_per_degree_positive = f(limits.finger_spread_twist_max / limits.finger_mcp_spread.max);
-  k.twist_per_degree_negative = f(limits.finger_spread_twist_max / -limits.finger_mcp_spread.min);
+  const SpreadTwistRates rates = spreadTwistRates(limits);
+  k.twist_per_degree_positive = f(rates.positive);
+  k.twist_per_degree_negative = f(rates.negative);
   k.mcp_min = f(limits.finger_mcp_bend.min);
   k.mcp_max = f(limits.finger_mcp_bend.max);
   k.pip_max = f(limits.finger_pip.max);
@@ -109,7 +107,7 @@ BatchConstants batchConstants(const HandModel& model) {
   k.dip_max = f(limits.finger_dip.max);
   k.dip_per_pip = f(kDipPerPip);
   const RangeDeg& phi = limits.thumb_cmc_spread;
-  const double onset = phi.min + kThumbTwistOnsetFraction * phi.span();
+  const double onset = thumbTwistOnsetDeg(limits);
   k.twist_onset = f(onset);
   k.twist_inverse_span = f(1.0 / (phi.max - onset));
   k.twist_min = f(limits.thumb_cmc_twist.min);

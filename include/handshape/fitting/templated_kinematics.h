@@ -15,6 +15,7 @@
 // piecewise smooth; at a kink the derivative of the branch taken is used.
 
 #include "handshape/controls/controls.h"
+#include "handshape/controls/correlations.h"
 #include "handshape/core/math.h"
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/model/hand_model.h"
@@ -139,15 +140,14 @@ std::array<T, 5> fingerAngles(const FingerGeometry& g, const JointLimits& limits
   const T hook = detail::clampT(controls_deg[2], 0.0, limits.finger_pip.max);
   // controls.cpp, fingerJoints(): spread-tied twist, bend = MCP then PIP,
   // hook = PIP with DIP = 2/3 PIP, PIP = max of the two.
-  const double per_degree = spread >= T(0.0)
-                                ? limits.finger_spread_twist_max / limits.finger_mcp_spread.max
-                                : limits.finger_spread_twist_max / -limits.finger_mcp_spread.min;
+  const SpreadTwistRates rates = spreadTwistRates(limits);
+  const double per_degree = spread >= T(0.0) ? rates.positive : rates.negative;
   const T twist = spread * per_degree;
   const T mcp_bend = detail::clampT(bend, limits.finger_mcp_bend.min, limits.finger_mcp_bend.max);
   const T pip_from_bend =
       detail::clampT(T(bend - limits.finger_mcp_bend.max), 0.0, limits.finger_pip.max);
   const T pip = detail::maxT(pip_from_bend, hook);
-  const T dip = detail::clampT(T(hook * (2.0 / 3.0)), limits.finger_dip.min, limits.finger_dip.max);
+  const T dip = detail::clampT(T(hook * kDipPerPip), limits.finger_dip.min, limits.finger_dip.max);
   return {T(g.radiation) + spread * kDegToRad, T(g.convergence_twist) + twist * kDegToRad,
           mcp_bend * kDegToRad, T(pip * kDegToRad), T(dip * kDegToRad)};
 }
@@ -194,9 +194,9 @@ void thumbChainLandmarks(const ThumbGeometry& g, const JointLimits& limits, cons
   const T mcp = detail::clampT(controls_deg[2], limits.thumb_mcp.min, limits.thumb_mcp.max);
   const T ip = detail::clampT(controls_deg[3], limits.thumb_ip.min, limits.thumb_ip.max);
   // controls.cpp, thumbJoints(): the opposition twist (§3.2).
-  const double onset = phi.min + 0.6 * phi.span();
+  const double onset = thumbTwistOnsetDeg(limits);
   const T spread_factor = detail::clampT(T((spread - onset) / (phi.max - onset)), 0.0, 1.0);
-  const T bend_factor = detail::clampT(T(bend / 20.0), 0.0, 1.0);
+  const T bend_factor = detail::clampT(T(bend / kThumbTwistFullBendDeg), 0.0, 1.0);
   const T twist =
       limits.thumb_cmc_twist.min + limits.thumb_cmc_twist.span() * spread_factor * bend_factor;
 
