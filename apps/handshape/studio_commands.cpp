@@ -1,10 +1,10 @@
 #include "studio_commands.h"
 
 #include "handshape/formats/gltf.h"
+#include "handshape/lexicon/handshape_metric.h"
 #include "handshape/lexicon/lexicon.h"
 #include "handshape/library/collision.h"
 #include "handshape/library/contacts.h"
-#include "handshape/library/distance.h"
 #include "handshape/library/handshape_library.h"
 #include "handshape/mesh/hand_mesh.h"
 #include "handshape/model/hand_model.h"
@@ -45,7 +45,7 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onSignal(int) { g_stop = 1; }
 
 // What the studio takes from the handshape library: its entries, its
-// distance (the mean landmark distance, palms aligned) and its collision
+// distance (handshapeDistance through landmarkMeanDistanceMm) and its collision
 // capsules (overlaps deeper than the touch tolerance): the picker, "nearest
 // library handshape", finger collisions and the seed.
 StudioHooks libraryHooks() {
@@ -53,9 +53,7 @@ StudioHooks libraryHooks() {
   const HandshapeLibrary& library = HandshapeLibrary::builtin();
   for (const LibraryEntry& e : library.entries())
     hooks.library.push_back({e.id, e.displayName(), e.description, e.handshape});
-  hooks.library_metric = [](const HandshapeControls& a, const HandshapeControls& b) {
-    return handshapeDistance(HandModel::standard(), a, b).mean_mm;
-  };
+  hooks.library_metric = landmarkMeanDistanceMm;
   hooks.collisions = [](const HandshapeControls& c) {
     const double tolerance = ContactSettings{}.touch_tolerance_mm;
     nlohmann::json out = nlohmann::json::array();

@@ -4,36 +4,12 @@
 
 #include "handshape/formats/handshape_json.h"
 #include "handshape/formats/json_text.h"
-#include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/library/distance.h"
 
 #include <algorithm>
 #include <numeric>
 
 namespace handshape {
-namespace {
-
-// The 15 landmarks the controls move: thumb MCP, IP, tip; each finger's PIP,
-// DIP, tip (model/digits.h order).
-constexpr std::array<int, 15> kMovingLandmarks = {2,  3,  4,  6,  7,  8,  10, 11,
-                                                  12, 14, 15, 16, 18, 19, 20};
-
-std::array<Vec3, 15> movingLandmarks(const HandModel& model, const HandshapeControls& controls) {
-  HandPose pose;
-  poseFromControls(model, controls, pose);
-  std::array<Vec3, 15> out;
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = pose.landmarks[static_cast<std::size_t>(kMovingLandmarks[i])];
-  return out;
-}
-
-double meanDistance(const std::array<Vec3, 15>& a, const std::array<Vec3, 15>& b) {
-  double sum = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]).norm();
-  return sum / static_cast<double>(a.size());
-}
-
-}  // namespace
-
 Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text) {
   Result<nlohmann::json> parsed = parseJson(text);
   if (!parsed) return Error{parsed.error()};
@@ -64,7 +40,7 @@ Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text) 
 
 double meanMovingLandmarkDistance(const HandModel& model, const HandshapeControls& a,
                                   const HandshapeControls& b) {
-  return meanDistance(movingLandmarks(model, a), movingLandmarks(model, b));
+  return handshapeDistance(model, a, b, LandmarkSet::Moving).mean_mm;
 }
 
 HandshapeMatcher::HandshapeMatcher(const HandModel& model,
@@ -74,16 +50,16 @@ HandshapeMatcher::HandshapeMatcher(const HandModel& model,
   landmarks_.reserve(candidates.size());
   for (const NamedHandshape& c : candidates) {
     names_.push_back(c.name);
-    landmarks_.push_back(movingLandmarks(model_, c.controls));
+    landmarks_.push_back(palmFrameLandmarks(model_, c.controls));
   }
 }
 
 std::vector<HandshapeMatch> HandshapeMatcher::nearest(const HandshapeControls& controls,
                                                       std::size_t count) const {
-  const std::array<Vec3, 15> query = movingLandmarks(model_, controls);
+  const PalmFrameLandmarks query = palmFrameLandmarks(model_, controls);
   std::vector<double> distance(landmarks_.size());
   for (std::size_t i = 0; i < landmarks_.size(); ++i)
-    distance[i] = meanDistance(query, landmarks_[i]);
+    distance[i] = handshapeDistance(query, landmarks_[i]).mean_mm;
   std::vector<std::size_t> order(landmarks_.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),

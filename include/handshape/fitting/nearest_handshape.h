@@ -4,17 +4,19 @@
 // library's entries, a user's own set), so this module does not depend on
 // where they come from.
 //
-// Distance: both handshapes are posed on the same model, right hand, in the
-// palm frame, which aligns their palms exactly; the distance is the mean,
-// over the 15 landmarks that the controls move (thumb MCP, IP, tip and each
-// finger's PIP, DIP, tip), of the distance between corresponding landmarks,
-// in mm. The palm landmarks (wrist, thumb CMC, MCPs) are left out: they never
-// move, so they would only dilute the mean. Orientation and position of the
-// hand are not part of a handshape and do not enter.
+// Distance: the handshape distance (library/distance.h) over the landmarks
+// the controls move (LandmarkSet::Moving): both handshapes posed on the same
+// model, right hand, in the palm frame, which aligns their palms exactly; the
+// mean, over the thumb's MCP, IP and tip and each finger's PIP, DIP and tip,
+// of the distance between corresponding landmarks, in mm. The palm landmarks
+// (wrist, thumb CMC, MCPs) never move, so they would only dilute the mean.
+// Orientation and position of the hand are not part of a handshape and do not
+// enter. On the standard model it is the mean the studio and the lexicon show.
 
 #include "handshape/controls/controls.h"
 #include "handshape/core/math.h"
 #include "handshape/core/result.h"
+#include "handshape/library/distance.h"
 #include "handshape/model/hand_model.h"
 
 #include <array>
@@ -35,7 +37,7 @@ struct NamedHandshape {
 struct HandshapeMatch {
   std::size_t index = 0;  ///< into the candidate list
   std::string name;
-  double distance_mm = 0;  ///< meanMovingLandmarkDistance to the query
+  double distance_mm = 0;  ///< handshapeDistance(...).mean_mm to the query (library/distance.h)
 };
 
 /// Reads a list of named handshapes: either a JSON array of "handshape/1"
@@ -48,7 +50,8 @@ Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text);
 double meanMovingLandmarkDistance(const HandModel& model, const HandshapeControls& a,
                                   const HandshapeControls& b);
 
-/// Ranks a fixed list of candidates by meanMovingLandmarkDistance. The candidates'
+/// Ranks a fixed list of candidates by the handshape distance
+/// (handshapeDistance over kHandshapeDistanceLandmarks). The candidates'
 /// landmarks are computed once, at construction.
 class HandshapeMatcher {
  public:
@@ -63,7 +66,7 @@ class HandshapeMatcher {
  private:
   HandModel model_;
   std::vector<std::string> names_;
-  std::vector<std::array<Vec3, 15>> landmarks_;
+  std::vector<PalmFrameLandmarks> landmarks_;
 };
 
 }  // namespace handshape

@@ -1,5 +1,8 @@
 #include "handshape/fitting/nearest_handshape.h"
 
+#include "handshape/lexicon/handshape_metric.h"
+#include "handshape/library/distance.h"
+
 #include <gtest/gtest.h>
 
 #include "synthetic.h"
@@ -30,6 +33,29 @@ TEST(HandshapeDistance, IsZeroForEqualShapesSymmetricAndInMillimetres) {
   const double tip_move = (g.middle_length + g.distal_length) * pip + g.distal_length * dip;
   EXPECT_NEAR(meanMovingLandmarkDistance(model(), HandshapeControls{}, bent),
               (dip_move + tip_move) / 15.0, 1e-4);
+}
+
+// One distance for the user (library/distance.h): `handshape fit`'s nearest
+// handshape, the studio's nearest library handshape and the lexicon's search
+// by handshape report the same millimetres for the same pair.
+TEST(HandshapeDistance, TheFitterAndTheLexiconReportTheSameMillimetresForAPair) {
+  const std::vector<NamedHandshape> shapes = testing::libraryHandshapes();
+  auto shape = [&shapes](std::string_view id) {
+    for (const NamedHandshape& s : shapes)
+      if (s.name == id) return s;
+    ADD_FAILURE() << "no library handshape " << id;
+    return NamedHandshape{};
+  };
+  for (const auto& [a_id, b_id] : {std::pair{"a", "s"}, std::pair{"b", "flat_o"}}) {
+    const NamedHandshape a = shape(a_id), b = shape(b_id);
+    const HandshapeMatcher matcher(model(), std::span<const NamedHandshape>(&b, 1));
+    const double fitter_mm = matcher.nearest(a.controls).at(0).distance_mm;
+    const double lexicon_and_studio_mm = landmarkMeanDistanceMm(a.controls, b.controls);
+    EXPECT_GT(fitter_mm, 1.0) << a_id << " / " << b_id;
+    EXPECT_EQ(fitter_mm, lexicon_and_studio_mm) << a_id << " / " << b_id;
+    EXPECT_EQ(fitter_mm, meanMovingLandmarkDistance(model(), a.controls, b.controls));
+    EXPECT_EQ(fitter_mm, handshapeDistance(model(), a.controls, b.controls).mean_mm);
+  }
 }
 
 TEST(HandshapeMatcher, FindsEachShapeAndItsPerturbations) {
