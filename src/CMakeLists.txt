@@ -21,6 +21,7 @@ add_library(handshape
   library/validity.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_library_data.cpp
   formats/json_text.cpp
+  formats/json_read.cpp
   formats/landmarks.cpp
   formats/handshape_sequence.cpp
   formats/bvh.cpp

@@ -1,6 +1,7 @@
 #include "fit_commands.h"
 
 #include "handshape/core/file_io.h"
+#include "handshape/core/statistics.h"
 #include "handshape/fitting/nearest_handshape.h"
 #include "handshape/formats/handshape_json.h"
 #include "handshape/formats/landmarks.h"
@@ -86,15 +87,6 @@ nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel&
   return j;
 }
 
-double percentileOf(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(pos);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 // Runs of consecutive frames with the same nearest handshape: the sequence of
 // shapes a transcriber reads off a video (fingerspelling: one run per held
 // letter, short runs between them for the transitions). A frame without a
@@ -110,7 +102,7 @@ nlohmann::json segmentsJson(const nlohmann::json& frames) {
                         {"first", first},
                         {"last", last},
                         {"frames", last - first + 1},
-                        {"median_distance_mm", number(percentileOf(distances, 0.5))}});
+                        {"median_distance_mm", number(percentile(distances, 0.5))}});
     name.clear();
     distances.clear();
   };
@@ -215,16 +207,16 @@ nlohmann::json fitDocument(const LandmarkSequence& sequence, const FitSettings& 
   }
   out["summary"] = {{"frames", fits.size()},
                     {"fitted", fitted},
-                    {"median_of_frame_median_residual_mm", number(percentileOf(medians, 0.5))},
-                    {"median_of_frame_p95_residual_mm", number(percentileOf(p95s, 0.5))},
-                    {"p95_of_frame_p95_residual_mm", number(percentileOf(p95s, 0.95))}};
+                    {"median_of_frame_median_residual_mm", number(percentile(medians, 0.5))},
+                    {"median_of_frame_p95_residual_mm", number(percentile(p95s, 0.5))},
+                    {"p95_of_frame_p95_residual_mm", number(percentile(p95s, 0.95))}};
   out["segments"] = segmentsJson(list);
   out["frames"] = list;
 
   std::ostringstream line;
   line << "fitted " << fitted << " of " << fits.size() << " frames as a " << name(options.side)
        << " hand" << (inferred ? " (inferred)" : "") << "; per-frame residual: median "
-       << percentileOf(medians, 0.5) << " mm, p95 " << percentileOf(p95s, 0.5)
+       << percentile(medians, 0.5) << " mm, p95 " << percentile(p95s, 0.5)
        << " mm (medians over frames)";
   summary_line = line.str();
   return out;

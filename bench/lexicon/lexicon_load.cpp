@@ -9,6 +9,7 @@
 //   lexicon_load --db LEXICON [--transcribers 50] [--seconds 10] [--studios 1]
 // The lexicon should be new and empty (the tool adds its signs to it).
 
+#include "handshape/core/statistics.h"
 #include "handshape/lexicon/lexicon.h"
 
 #include <algorithm>
@@ -45,12 +46,6 @@ SignContent content(const std::string& gloss, double bend) {
   c.transcriber = gloss;
   c.dominant.controls.finger(handshape::Finger::Index).bend = bend;
   return c;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
 }  // namespace
@@ -198,9 +193,9 @@ int main(int argc, char** argv) {
     const Stats& s = total[name];
     all_calls += static_cast<double>(s.ms.size());
     std::printf("%-17s %9zu %9.0f %9.2f %9.2f %9.2f %6d %6d%s\n", name, s.ms.size(),
-                static_cast<double>(s.ms.size()) / elapsed, percentile(s.ms, 0.5),
-                percentile(s.ms, 0.95), percentile(s.ms, 0.99), s.conflicts, s.busy,
-                s.failed ? (" failed " + std::to_string(s.failed)).c_str() : "");
+                static_cast<double>(s.ms.size()) / elapsed, handshape::percentile(s.ms, 0.5),
+                handshape::percentile(s.ms, 0.95), handshape::percentile(s.ms, 0.99), s.conflicts,
+                s.busy, s.failed ? (" failed " + std::to_string(s.failed)).c_str() : "");
   }
   std::printf("all: %.0f calls/s; saves acknowledged %ld, lost %ld\n", all_calls / elapsed,
               acknowledged, lost);

@@ -13,6 +13,7 @@
 #include "handshape/fitting/fitter.h"
 
 #include "handshape/core/assert.h"
+#include "handshape/core/statistics.h"
 #include "handshape/fitting/templated_kinematics.h"
 #include "handshape/kinematics/forward_kinematics.h"
 
@@ -108,16 +109,6 @@ double clampToRange(const JointLimits& limits, Control c, double v) {
 // Signed angle from a to b about axis (right-hand rule), degrees.
 double signedAngleDeg(const Vec3& a, const Vec3& b, const Vec3& axis) {
   return toDegrees(std::atan2(a.cross(b).dot(axis), a.dot(b)));
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  // Linear interpolation between closest ranks.
-  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "handshape/formats/handshape_json.h"
 
+#include "handshape/formats/json_read.h"
+
 #include "json_text.h"
 #include <cmath>
 #include <string>
@@ -8,40 +10,6 @@ namespace handshape {
 namespace {
 
 using nlohmann::json;
-
-std::string typeName(const json& v) { return v.type_name(); }
-
-// Reads the number at obj[key] into *out if present. Errors name the path.
-Status readNumber(const json& obj, const char* key, const std::string& where, double* out) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) return Ok{};
-  const std::string path = where + "." + key;
-  if (!it->is_number()) return Error{path + ": expected a number, got " + typeName(*it)};
-  const double v = it->get<double>();
-  if (!std::isfinite(v)) return Error{path + ": not a finite number"};
-  *out = v;
-  return Ok{};
-}
-
-Status rejectUnknown(const json& obj, const std::string& where,
-                     std::initializer_list<std::string_view> known) {
-  for (const auto& [key, _] : obj.items()) {
-    bool found = false;
-    for (std::string_view k : known) found = found || key == k;
-    if (!found) {
-      std::string list;
-      for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      return Error{(where.empty() ? key : where + "." + key) + ": unknown field (expected one of " +
-                   list + ")"};
-    }
-  }
-  return Ok{};
-}
-
-#define HANDSHAPE_TRY(expr)                                     \
-  do {                                                          \
-    if (Status s_ = (expr); !s_.ok()) return Error{s_.error()}; \
-  } while (false)
 
 // A direction: a name ("down-forward") or [x, y, z] in the signer's space.
 Status readDirection(const json& obj, const char* key, Vec3* out) {

@@ -1,7 +1,9 @@
 #pragma once
 // Private helpers shared by the JSON readers in src/formats: text → json
 // (handshape/formats/json_text.h) and the non-finite literals some writers
-// emit.
+// emit. The checks of values and members are handshape/formats/json_read.h
+// (not included here: handshape_sequence.cpp still has a rejectUnknown of its
+// own, which the toolkit's would make ambiguous).
 
 #include "handshape/core/result.h"
 #include "handshape/formats/json_text.h"
@@ -24,7 +26,8 @@ Result<nlohmann::json> parseJsonText(std::string_view text, bool mark_non_finite
 /// non-finite literals.
 bool isNonFiniteMarker(const nlohmann::json& value);
 
-/// "number", "string", "array", ... for messages.
-inline std::string typeName(const nlohmann::json& value) { return value.type_name(); }
+/// typeName (handshape/formats/json_text.h), for the readers that name it
+/// detail::typeName.
+using handshape::typeName;
 
 }  // namespace handshape::detail

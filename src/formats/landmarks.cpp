@@ -10,6 +10,7 @@
 
 #include "handshape/core/assert.h"
 #include "handshape/core/file_io.h"
+#include "handshape/formats/json_read.h"
 
 #include "json_text.h"
 #include <algorithm>
@@ -20,7 +21,6 @@
 namespace handshape {
 namespace {
 
-using detail::typeName;
 using nlohmann::json;
 
 constexpr std::array<const char*, 3> kWorldKeys = {"multiHandWorldLandmarks",
@@ -159,14 +159,12 @@ Result<HandLabel> readHandLabel(const json& v, const std::string& where) {
     return Error{where + ": expected a handedness object, got " + typeName(*entry)};
   HandLabel out;
   for (const char* key : {"label", "categoryName", "category_name"}) {
-    const auto it = entry->find(key);
-    if (it == entry->end()) continue;
-    if (!it->is_string())
-      return Error{where + "." + key + ": expected a string, got " + typeName(*it)};
-    out.side = sideFromLabel(it->get<std::string>());
+    if (!entry->contains(key)) continue;
+    std::string label;
+    HANDSHAPE_TRY(readString(*entry, key, where, &label));
+    out.side = sideFromLabel(label);
     if (!out.side)
-      return Error{where + "." + key + ": expected \"Left\" or \"Right\", got \"" +
-                   it->get<std::string>() + "\""};
+      return Error{where + "." + key + ": expected \"Left\" or \"Right\", got \"" + label + "\""};
     break;
   }
   if (const auto it = entry->find("score"); it != entry->end()) {
@@ -245,16 +243,6 @@ std::string tooManyFrames(std::size_t n) {
   return std::to_string(n) + " frames, over the limit of " + std::to_string(kMaxLandmarkFrames);
 }
 
-Status rejectUnknown(const json& obj, std::initializer_list<std::string_view> known) {
-  for (const auto& [key, _] : obj.items()) {
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string list;
-    for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-    return Error{key + ": unknown field (expected one of " + list + ")"};
-  }
-  return Ok{};
-}
-
 Status checkUnits(LandmarkUnits file_units, const LandmarkReadOptions& options,
                   const std::string& what) {
   if (options.units && *options.units != file_units)
@@ -265,7 +253,8 @@ Status checkUnits(LandmarkUnits file_units, const LandmarkReadOptions& options,
 
 Result<LandmarkSequence> readEnvelope(const json& v, const LandmarkReadOptions& options) {
   if (Status s = rejectUnknown(
-          v, {"format", "units", "fps", "handedness", "landmark_names", "frames", "confidence"});
+          v, "",
+          {"format", "units", "fps", "handedness", "landmark_names", "frames", "confidence"});
       !s)
     return Error{s.error()};
   const json& format = v["format"];

@@ -2,6 +2,8 @@
 
 #include "handshape/library/library_entry.h"
 
+#include "handshape/formats/json_read.h"
+
 #include "../formats/json_text.h"
 #include <array>
 #include <cmath>
@@ -16,49 +18,11 @@ using nlohmann::ordered_json;
 constexpr std::array<std::string_view, kInventoryCount> kInventoryNames = {
     "id", "letter", "number", "asl-lex", "slpaa", "hamnosys", "common"};
 
-std::string typeName(const json& v) { return v.type_name(); }
-
-Status rejectUnknown(const json& obj, const std::string& where,
-                     std::initializer_list<std::string_view> known) {
-  for (const auto& [key, _] : obj.items()) {
-    bool found = false;
-    for (std::string_view k : known) found = found || key == k;
-    if (!found) {
-      std::string list;
-      for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      return Error{where + "." + key + ": unknown field (expected one of " + list + ")"};
-    }
-  }
-  return Ok{};
-}
-
-#define HANDSHAPE_TRY(expr)                                     \
-  do {                                                          \
-    if (Status s_ = (expr); !s_.ok()) return Error{s_.error()}; \
-  } while (false)
-
-// Reads an optional string field.
-Status readString(const json& obj, const char* key, const std::string& where, std::string* out) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) return Ok{};
-  if (!it->is_string())
-    return Error{where + "." + key + ": expected a string, got " + typeName(*it)};
-  *out = it->get<std::string>();
-  return Ok{};
-}
-
 Status requireString(const json& obj, const char* key, const std::string& where, std::string* out) {
   if (!obj.contains(key)) return Error{where + "." + key + ": missing"};
   HANDSHAPE_TRY(readString(obj, key, where, out));
   if (out->empty()) return Error{where + "." + key + ": must not be empty"};
   return Ok{};
-}
-
-Result<double> readFinite(const json& v, const std::string& where) {
-  if (!v.is_number()) return Error{where + ": expected a number, got " + typeName(v)};
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) return Error{where + ": not a finite number"};
-  return d;
 }
 
 Result<ContactSite> siteFromJson(const json& v, const std::string& where) {
@@ -78,9 +42,9 @@ Result<ContactSite> siteFromJson(const json& v, const std::string& where) {
   if (const auto it = v.find("along"); it != v.end()) {
     if (!it->is_array() || it->size() != 2)
       return Error{where + ".along: expected [from, to] along the segment, 0..1"};
-    Result<double> from = readFinite((*it)[0], where + ".along[0]");
+    Result<double> from = readFiniteNumber((*it)[0], where + ".along[0]");
     if (!from) return Error{from.error()};
-    Result<double> to = readFinite((*it)[1], where + ".along[1]");
+    Result<double> to = readFiniteNumber((*it)[1], where + ".along[1]");
     if (!to) return Error{to.error()};
     if (!(0 <= from.value() && from.value() <= to.value() && to.value() <= 1))
       return Error{where + ".along: expected 0 <= from <= to <= 1"};
@@ -215,9 +179,9 @@ Result<Contact> contactFromJson(const json& v, const std::string& where) {
   if (const auto it = v.find("gap_mm"); it != v.end()) {
     if (!it->is_array() || it->size() != 2)
       return Error{where + ".gap_mm: expected [min, max] in mm"};
-    Result<double> lo = readFinite((*it)[0], where + ".gap_mm[0]");
+    Result<double> lo = readFiniteNumber((*it)[0], where + ".gap_mm[0]");
     if (!lo) return Error{lo.error()};
-    Result<double> hi = readFinite((*it)[1], where + ".gap_mm[1]");
+    Result<double> hi = readFiniteNumber((*it)[1], where + ".gap_mm[1]");
     if (!hi) return Error{hi.error()};
     if (lo.value() > hi.value()) return Error{where + ".gap_mm: min is above max"};
     c.min_gap_mm = lo.value();
@@ -318,7 +282,7 @@ Result<LibraryEntry> entryFromJson(const json& v, const std::string& group) {
       a.a = *part_a;
       a.b = *part_b;
       if (!o.contains("max_depth_mm")) return Error{ow + ".max_depth_mm: missing"};
-      Result<double> depth = readFinite(o["max_depth_mm"], ow + ".max_depth_mm");
+      Result<double> depth = readFiniteNumber(o["max_depth_mm"], ow + ".max_depth_mm");
       if (!depth) return Error{depth.error()};
       if (depth.value() <= 0) return Error{ow + ".max_depth_mm: must be positive"};
       a.max_depth_mm = depth.value();

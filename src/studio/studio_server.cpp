@@ -1,5 +1,6 @@
 #include "handshape/studio/studio_server.h"
 
+#include "handshape/formats/json_read.h"
 #include "handshape/formats/json_text.h"
 #include "handshape/formats/pose_json.h"
 #include "handshape/kinematics/forward_kinematics.h"
@@ -136,10 +137,10 @@ json parseBody(const httplib::Request& req, std::size_t max_bytes) {
   return std::move(parsed).value();
 }
 
-void rejectUnknown(const json& obj, std::initializer_list<std::string_view> known) {
-  for (const auto& [key, _] : obj.items())
-    if (std::find(known.begin(), known.end(), key) == known.end())
-      throw RequestError{400, key + ": unknown field"};
+// A request body refuses a member it does not know (json_read.h), as a 400.
+void refuseUnknown(const json& obj, std::initializer_list<std::string_view> known) {
+  if (const std::optional<std::string> key = firstUnknownKey(obj, known))
+    throw RequestError{400, *key + ": unknown field"};
 }
 
 std::string stringField(const json& obj, const char* key, bool required) {
@@ -149,7 +150,7 @@ std::string stringField(const json& obj, const char* key, bool required) {
     return {};
   }
   if (!it->is_string())
-    throw RequestError{400, std::string(key) + ": expected a string, got " + it->type_name()};
+    throw RequestError{400, std::string(key) + ": expected a string, got " + typeName(*it)};
   return it->get<std::string>();
 }
 
@@ -176,7 +177,7 @@ std::optional<Handshape> optionalHandshape(const json& obj, const char* key) {
 
 SignContent signContent(const json& body) {
   if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-  rejectUnknown(
+  refuseUnknown(
       body, {"gloss", "notes", "transcriber", "dominant", "non_dominant", "end", "base_revision"});
   SignContent c;
   c.gloss = stringField(body, "gloss", true);
@@ -753,7 +754,7 @@ struct StudioServer::Impl {
             if (!req.body.empty()) {
               const json body = parseBody(req, settings.max_json_bytes);
               if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-              rejectUnknown(body, {"transcriber"});
+              refuseUnknown(body, {"transcriber"});
               transcriber = stringField(body, "transcriber", false);
             }
             LexiconResult<Revision> r = lexicon.restoreRevision(id, number, transcriber);
@@ -763,7 +764,7 @@ struct StudioServer::Impl {
     route("POST", "/api/search/handshape", [this](const httplib::Request& req, auto& res, auto&) {
       const json body = parseBody(req, settings.max_json_bytes);
       if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-      rejectUnknown(body, {"handshape", "limit"});
+      refuseUnknown(body, {"handshape", "limit"});
       const auto h = body.find("handshape");
       if (h == body.end()) throw RequestError{400, "handshape: missing"};
       const Handshape shape = handshapeField(*h, "handshape");

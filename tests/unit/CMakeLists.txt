@@ -4,7 +4,7 @@ handshape_add_test(controls_test controls/controls_test.cpp controls/orientation
 handshape_add_test(kinematics_test kinematics/forward_kinematics_test.cpp
                    kinematics/properties_test.cpp)
 handshape_add_test(formats_test formats/handshape_json_test.cpp formats/pose_json_test.cpp
-                   formats/json_text_test.cpp)
+                   formats/json_text_test.cpp formats/json_read_test.cpp)
 # kinematics: private helpers are tested through src/ includes.
 handshape_add_test(sincos_test kinematics/sincos_test.cpp)
 handshape_add_test(landmarks_batch_test kinematics/landmarks_batch_test.cpp)

@@ -30,4 +30,7 @@ Result<nlohmann::json> parseJson(std::string_view text);
 /// Bounded in time and output, whatever the value.
 std::string describeJson(const nlohmann::json& value);
 
+/// "number", "string", "array", ... for messages.
+inline std::string typeName(const nlohmann::json& value) { return value.type_name(); }
+
 }  // namespace handshape
