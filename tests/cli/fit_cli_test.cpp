@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/external_data.h"
 #include "support/run_command.h"
 #include <algorithm>
 #include <filesystem>
@@ -21,7 +22,7 @@ const std::string kCli = HANDSHAPE_CLI;
 const std::string kSource = HANDSHAPE_SOURCE;
 const std::string kShapes = kSource + "/tests/data/fitting/named_handshapes.json";
 const std::string kRealData =
-    std::string(HANDSHAPE_EXTERNAL_DIR) + "/tfjs-asl-hand/asl_hand_3d.full.json";
+    testing::externalFile(HANDSHAPE_EXTERNAL_DIR, "tfjs-asl-hand/asl_hand_3d.full.json");
 
 class FitCli : public ::testing::Test {
  protected:
@@ -102,7 +103,7 @@ TEST_F(FitCli, RefusesMissingFilesImageCoordinatesAndBadShapes) {
 }
 
 TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersKIAndD) {
-  ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(kRealData);
   const auto fit = runCommand(kCli + " fit " + shellQuote(kRealData) + " --compact -o " +
                               shellQuote(path("real.json")));
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
@@ -161,9 +162,9 @@ TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersKIAndD) {
 // side from the component; a cut file is an error naming the offset and
 // writes nothing.
 TEST_F(FitCli, PoseFileFitsEachDetectedHandWithSegments) {
-  const std::string pose = std::string(HANDSHAPE_EXTERNAL_DIR) + "/pose-format/mediapipe.pose";
-  if (!std::filesystem::exists(pose))
-    GTEST_SKIP() << "no " << pose << " (set -DHANDSHAPE_EXTERNAL_DIR to shared/external)";
+  const std::string pose =
+      testing::externalFile(HANDSHAPE_EXTERNAL_DIR, "pose-format/mediapipe.pose");
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(pose);
   const auto fit = runCommand(kCli + " fit " + shellQuote(pose) + " --compact -o " +
                               shellQuote(path("pose.json")));
   ASSERT_EQ(fit.exit_code, 0) << fit.err;

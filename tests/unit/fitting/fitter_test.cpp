@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/external_data.h"
+#include "support/tolerances.h"
 #include "synthetic.h"
 #include <algorithm>
 #include <cmath>
@@ -17,6 +19,7 @@
 namespace handshape {
 namespace {
 
+using testing::kLengthMm;
 using testing::SyntheticHand;
 
 const HandModel& model() { return HandModel::standard(); }
@@ -158,7 +161,7 @@ TEST(Fitter, RecoversRandomControlsWithoutNoise) {
   const int trials = 40;
   for (int trial = 0; trial < trials; ++trial) {
     const SyntheticHand truth =
-        testing::syntheticHand(model(), testing::randomControls(model(), rng), rng);
+        testing::syntheticHand(model(), testing::randomControls(rng, model().limits()), rng);
     const HandFit fit = fitter.fit(testing::observe(truth, 0, rng));
     ASSERT_TRUE(fit.report.usable()) << fit.report.message;
     expectControlsRecovered(
@@ -554,16 +557,16 @@ TEST(Fitter, PalmOffsetsExplainATrackersPalm) {
   }
 }
 
-#ifdef HANDSHAPE_EXTERNAL_DIR
 // MediaPipe's palm offsets measured on one half of the real recording
 // explain the other half's palm better than joint centres do: the offsets
 // are the tracker's, not one stretch of video's (docs/fitting.md, "Where
 // MediaPipe puts the palm").
 TEST(Fitter, PalmOffsetsMeasuredOnHalfTheRecordingHoldOnTheOtherHalf) {
   const std::string file =
-      std::string(HANDSHAPE_EXTERNAL_DIR) + "/tfjs-asl-hand/asl_hand_3d.full.json";
+      testing::externalFile(HANDSHAPE_EXTERNAL_DIR, "tfjs-asl-hand/asl_hand_3d.full.json");
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(file);
   Result<LandmarkSequence> read = readLandmarksFile(file);
-  if (!read) GTEST_SKIP() << "the shared recording is not here: " << read.error();
+  ASSERT_TRUE(read) << read.error();
   std::vector<ObservedLandmarks> frames;
   for (const LandmarkFrame& f : read.value().frames) {
     ObservedLandmarks o;
@@ -604,14 +607,14 @@ TEST(Fitter, PalmOffsetsMeasuredOnHalfTheRecordingHoldOnTheOtherHalf) {
               kShippedOffsetAgreementMm)
         << "palm landmark " << i;
 }
-#endif
 
 TEST(FitReport, FieldsDescribeTheFit) {
   std::mt19937 rng(30);
   const Fitter fitter(model());
   const SyntheticHand truth =
       testing::syntheticHand(model(), testing::libraryHandshapes()[3].controls, rng);
-  const HandFit fit = fitter.fit(testing::observe(truth, kNoiseSigmaMm, rng));
+  const ObservedLandmarks observed = testing::observe(truth, kNoiseSigmaMm, rng);
+  const HandFit fit = fitter.fit(observed);
   const FitReport& r = fit.report;
   EXPECT_EQ(r.termination, FitTermination::Converged);
   EXPECT_FALSE(r.message.empty());
@@ -619,13 +622,14 @@ TEST(FitReport, FieldsDescribeTheFit) {
   EXPECT_EQ(r.start, FitStart::Cold);
   EXPECT_GT(r.initial_cost, r.final_cost);
   EXPECT_GT(r.final_cost, 0);
-  // Residuals are the distances between fitted and observed landmarks.
+  // Residuals are the distances between fitted and observed landmarks (the
+  // default options add no palm offsets), and the noise keeps each above 0.
   const std::array<Vec3, kLandmarkCount> fitted = fit.landmarks(model(), Side::Right);
-  const ObservedLandmarks obs = testing::observe(truth, 0, rng);
-  (void)obs;
   for (std::size_t i = 0; i < kLandmarkCount; ++i) {
     ASSERT_TRUE(r.residual_mm[i].has_value());
-    EXPECT_GE(*r.residual_mm[i], 0);
+    EXPECT_NEAR(*r.residual_mm[i], (fitted[i] - observed.positions_mm[i]).norm(), kLengthMm)
+        << kLandmarkNames[i];
+    EXPECT_GT(*r.residual_mm[i], 0.0) << kLandmarkNames[i];
   }
   EXPECT_LE(r.medianResidualMm(), r.percentileResidualMm(0.95));
   EXPECT_LE(r.percentileResidualMm(0.95), r.percentileResidualMm(1.0));

@@ -86,7 +86,7 @@ Point randomPoint(std::mt19937& rng) {
   const HandModel& model = HandModel::standard();
   Point p;
   do {
-    p.controls = testing::randomControls(model, rng);
+    p.controls = testing::randomControls(rng, model.limits());
   } while (nearKink(p.controls));
   const testing::SyntheticHand h = testing::syntheticHand(model, p.controls, rng);
   // The hand's rotation as w = a rotation vector of up to ~0.7 rad about an

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "support/random_controls.h"
 #include <array>
 #include <random>
 #include <string>
@@ -70,16 +71,6 @@ inline SyntheticHand syntheticHand(const HandModel& model, const HandshapeContro
   h.side = side;
   updateLandmarks(model, h);
   return h;
-}
-
-/// Uniformly random controls within their ranges.
-inline HandshapeControls randomControls(const HandModel& model, std::mt19937& rng) {
-  HandshapeControls c;
-  for (int i = 0; i < kControlCount; ++i) {
-    const RangeDeg r = controlRange(model.limits(), static_cast<Control>(i));
-    set(c, static_cast<Control>(i), std::uniform_real_distribution<double>(r.min, r.max)(rng));
-  }
-  return c;
 }
 
 /// Observations of a hand with isotropic Gaussian noise of `sigma_mm` per axis.

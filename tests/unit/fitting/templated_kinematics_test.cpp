@@ -41,7 +41,7 @@ TEST(TemplatedKinematics, MatchesForwardKinematicsForRandomControls) {
   std::mt19937 rng(7);
   const HandModel& model = HandModel::standard();
   for (int trial = 0; trial < 500; ++trial)
-    expectChainsMatchFk(model, testing::randomControls(model, rng));
+    expectChainsMatchFk(model, testing::randomControls(rng, model.limits()));
 }
 
 TEST(TemplatedKinematics, MatchesForwardKinematicsOutOfRangeAndOnAnotherModel) {
@@ -107,7 +107,8 @@ TEST(TemplatedKinematics, FingerDerivativesMatchTheJets) {
   // (clamps hold: slope 0), and exactly on the kinks (the branch taken).
   std::uniform_real_distribution<double> wild(-200.0, 300.0);
   for (int trial = 0; trial < 300; ++trial) {
-    expectFingerDerivativesMatchJets(model, testing::randomControls(model, rng).fingers[0]);
+    expectFingerDerivativesMatchJets(model,
+                                     testing::randomControls(rng, model.limits()).fingers[0]);
     expectFingerDerivativesMatchJets(model, {wild(rng), wild(rng), wild(rng)});
   }
   for (const FingerControls& kink :

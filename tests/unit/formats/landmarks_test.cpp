@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/external_data.h"
 #include <string>
 
 namespace handshape {
@@ -16,7 +17,7 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 
 std::string externalFile(const std::string& name) {
-  return std::string(HANDSHAPE_EXTERNAL_DIR) + "/tfjs-asl-hand/" + name;
+  return testing::externalFile(HANDSHAPE_EXTERNAL_DIR, "tfjs-asl-hand/" + name);
 }
 
 // 21 distinct points in metres; point i = (i, 2i, 3i) mm.
@@ -47,7 +48,7 @@ std::string errorOf(std::string_view text, const LandmarkReadOptions& options = 
 // --- The real recording (tfjs-models hand-pose-detection test data) ---------
 
 TEST(LandmarksRealRecording, WorldLandmarksLoadAsMetresWithAPlausibleHand) {
-  ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(externalFile("asl_hand_3d.full.json"));
   Result<LandmarkSequence> r = readLandmarksFile(externalFile("asl_hand_3d.full.json"));
   ASSERT_TRUE(r.ok()) << r.error();
   const LandmarkSequence& seq = r.value();
@@ -73,7 +74,7 @@ TEST(LandmarksRealRecording, WorldLandmarksLoadAsMetresWithAPlausibleHand) {
 }
 
 TEST(LandmarksRealRecording, ImageLandmarksLoadAsPixelsInsideTheVideoFrame) {
-  ASSERT_STRNE(HANDSHAPE_EXTERNAL_DIR, "") << "set -DHANDSHAPE_EXTERNAL_DIR to shared/external";
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(externalFile("asl_hand.full.json"));
   Result<LandmarkSequence> r = readLandmarksFile(externalFile("asl_hand.full.json"));
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ(r.value().units, LandmarkUnits::ImagePixels);
@@ -90,6 +91,7 @@ TEST(LandmarksRealRecording, ImageLandmarksLoadAsPixelsInsideTheVideoFrame) {
 }
 
 TEST(LandmarksRealRecording, TruncatedRecordingIsAnErrorNamingTheByte) {
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(externalFile("asl_hand_3d.full.json"));
   Result<std::string> text = readTextFile(externalFile("asl_hand_3d.full.json"));
   ASSERT_TRUE(text.ok()) << text.error();
   const std::string half = text.value().substr(0, text.value().size() / 2);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/external_data.h"
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
@@ -19,14 +20,8 @@ namespace handshape {
 namespace {
 
 std::string sharedPose(const std::string& name) {
-  return std::string(HANDSHAPE_EXTERNAL_DIR) + "/pose-format/" + name;
+  return testing::externalFile(HANDSHAPE_EXTERNAL_DIR, "pose-format/" + name);
 }
-
-#define SKIP_WITHOUT_SHARED_POSE()                            \
-  if (!std::filesystem::exists(sharedPose("mediapipe.pose"))) \
-  GTEST_SKIP()                                                \
-      << "no " << sharedPose("mediapipe.pose")                \
-      << " (the shared pose-format files; set -DHANDSHAPE_EXTERNAL_DIR to shared/external)"
 
 // Writes the little-endian fields of a `.pose` file (the layout of
 // docs/file_formats.md, "pose-format files").
@@ -267,7 +262,7 @@ TEST(PoseFormat, CorruptedCountsAreRefusedWithoutAllocating) {
 }
 
 TEST(PoseFormat, SharedMediaPipeHolisticFilesReadAsVersion01) {
-  SKIP_WITHOUT_SHARED_POSE();
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(sharedPose("mediapipe.pose"));
   for (const char* name : {"mediapipe.pose", "mediapipe_long.pose"}) {
     Result<PoseFile> f = readPoseFile(sharedPose(name));
     ASSERT_TRUE(f.ok()) << f.error();
@@ -320,7 +315,7 @@ TEST(PoseFormat, SharedMediaPipeHolisticFilesReadAsVersion01) {
 }
 
 TEST(PoseFormat, SharedFileCutAnywhereIsAnErrorWithTheOffset) {
-  SKIP_WITHOUT_SHARED_POSE();
+  HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(sharedPose("mediapipe.pose"));
   Result<std::string> bytes = readTextFile(sharedPose("mediapipe.pose"), kMaxPoseFileBytes);
   ASSERT_TRUE(bytes.ok()) << bytes.error();
   const std::string& whole = bytes.value();

@@ -17,15 +17,15 @@ using testing::kOrthonormality;
 
 constexpr int kRandomPoses = 3000;
 
-HandshapeControls randomControls(std::mt19937& rng, const JointLimits& limits) {
-  return testing::randomControls(rng, limits, /*overshoot=*/0.2);  // clamping exercised too
-}
+// Each control drawn over its range widened by this fraction of its span on
+// each side, so that clamping is exercised too.
+constexpr double kBeyondLimits = 0.2;
 
 TEST(KinematicsProperties, RandomPosesPreserveSegmentsFramesAndFiniteness) {
   const HandModel& m = HandModel::standard();
   std::mt19937 rng(20261213);
   for (int n = 0; n < kRandomPoses; ++n) {
-    const HandshapeControls c = randomControls(rng, m.limits());
+    const HandshapeControls c = testing::randomControls(rng, m.limits(), kBeyondLimits);
     HandPose p;
     poseFromControls(m, c, p);
     for (const Transform& t : p.bodies) {
@@ -62,7 +62,7 @@ TEST(KinematicsProperties, ClampedControlsPoseLikeTheirBounds) {
   const HandModel& m = HandModel::standard();
   std::mt19937 rng(5);
   for (int n = 0; n < 500; ++n) {
-    const HandshapeControls c = randomControls(rng, m.limits());
+    const HandshapeControls c = testing::randomControls(rng, m.limits(), kBeyondLimits);
     HandshapeControls bounded = c;
     for (int i = 0; i < kControlCount; ++i) {
       const auto id = static_cast<Control>(i);
