@@ -366,11 +366,10 @@ Notation notate(const HandModel& model, const HandshapeControls& controls,
   // ASL-LEX 2.0: selected fingers are those neither fully flexed nor fully
   // extended, else the extended ones (its coding key; docs/notation.md).
   std::array<bool, kFingerCount> sel{};
-  bool any_partial = false, any_straight = false;
+  bool any_partial = false;
   for (int f = 0; f < kFingerCount; ++f) {
     const FingerShape sh = shape(f);
     any_partial |= sh != FingerShape::Straight && sh != FingerShape::Closed;
-    any_straight |= sh == FingerShape::Straight;
   }
   for (int f = 0; f < kFingerCount; ++f) {
     const FingerShape sh = shape(f);
