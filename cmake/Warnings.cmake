@@ -6,7 +6,7 @@ function(handshape_set_warnings target)
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
   # GCC 12 false positives inside libstdc++ (GCC bugs 105329, 104336): off.
-  # Clang (the fuzz preset) has no such warning; under the sanitizers it
+  # Clang (the asan and fuzz presets) has no such warning; under the sanitizers it
   # cannot vectorise the `omp simd` skinning loops and says so (-Wpass-failed).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${target} PRIVATE -Wno-restrict)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up, build and run every test: the release build (warnings as errors), then
-# the address+undefined sanitizer build, then each libFuzzer target for
+# Set up, build and run every test: the release build (GCC, warnings as errors),
+# then the address+undefined sanitizer build (clang, warnings as errors: the
+# second compiler; docs/architecture.md), then each libFuzzer target for
 # FUZZ_SECONDS (default 30; docs/fuzzing.md). Benchmarks are built, not timed here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
