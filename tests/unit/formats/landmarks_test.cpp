@@ -47,6 +47,16 @@ std::string errorOf(std::string_view text, const LandmarkReadOptions& options = 
 
 // --- The real recording (tfjs-models hand-pose-detection test data) ---------
 
+// Without the shared recordings their tests skip, and say which file is
+// missing (tests/support/external_data.h).
+TEST(LandmarksRealRecording, AnAbsentRecordingIsNamedInTheSkipMessage) {
+  EXPECT_EQ(testing::externalFile("", "tfjs-asl-hand/asl_hand.full.json"), "");
+  EXPECT_THAT(testing::missingExternalFile(""), HasSubstr("HANDSHAPE_EXTERNAL_DIR"));
+  const std::string absent = testing::externalFile("/nonexistent", "tfjs-asl-hand/none.json");
+  EXPECT_EQ(absent, "/nonexistent/tfjs-asl-hand/none.json");
+  EXPECT_THAT(testing::missingExternalFile(absent), HasSubstr("no " + absent));
+}
+
 TEST(LandmarksRealRecording, WorldLandmarksLoadAsMetresWithAPlausibleHand) {
   HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(externalFile("asl_hand_3d.full.json"));
   Result<LandmarkSequence> r = readLandmarksFile(externalFile("asl_hand_3d.full.json"));
