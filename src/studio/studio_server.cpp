@@ -677,7 +677,7 @@ struct StudioServer::Impl {
       if (!hooks.spell) return sendError(res, 404, "this studio cannot fingerspell (no library)");
       const json body = parseBody(req, settings.max_json_bytes);
       if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-      rejectUnknown(body, {"text", "letters_per_second", "hand"});
+      refuseUnknown(body, {"text", "letters_per_second", "hand"});
       SpellRequest spell;
       spell.text = stringField(body, "text", true);
       if (spell.text.empty()) throw RequestError{400, "text: empty"};
@@ -915,7 +915,7 @@ struct StudioServer::Impl {
       requireAccounts();
       const json body = parseBody(req, settings.max_json_bytes);
       if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-      rejectUnknown(body, {"name", "password"});
+      refuseUnknown(body, {"name", "password"});
       LexiconResult<User> user = lexicon.authenticate(stringField(body, "name", true),
                                                       stringField(body, "password", true));
       if (!user) {
@@ -946,7 +946,7 @@ struct StudioServer::Impl {
             requireRole(Role::Reviewer, "reviewing");
             const json body = parseBody(req, settings.max_json_bytes);
             if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-            rejectUnknown(body, {"verdict", "comment"});
+            refuseUnknown(body, {"verdict", "comment"});
             const std::string verdict_text = stringField(body, "verdict", true);
             const std::optional<Verdict> verdict = verdictFromName(verdict_text);
             if (!verdict)
@@ -972,7 +972,7 @@ struct StudioServer::Impl {
       requireRole(Role::Admin, "adding users");
       const json body = parseBody(req, settings.max_json_bytes);
       if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-      rejectUnknown(body, {"name", "password", "role"});
+      refuseUnknown(body, {"name", "password", "role"});
       const std::optional<Role> role = roleFromName(stringField(body, "role", true));
       if (!role) throw RequestError{400, "role: expected transcriber, reviewer or admin"};
       LexiconResult<User> u = lexicon.createUser(stringField(body, "name", true),
@@ -985,7 +985,7 @@ struct StudioServer::Impl {
       requireRole(Role::Admin, "changing users");
       const json body = parseBody(req, settings.max_json_bytes);
       if (!body.is_object()) throw RequestError{400, "expected a JSON object"};
-      rejectUnknown(body, {"role", "password", "disabled"});
+      refuseUnknown(body, {"role", "password", "disabled"});
       LexiconResult<User> u = lexicon.user(p[0]);
       if (!u) return sendFailure(res, u);
       if (body.contains("role")) {
