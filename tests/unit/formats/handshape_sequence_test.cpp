@@ -444,7 +444,8 @@ TEST(HandshapeSequenceTrajectory, OldFilesReadTheSame) {
   ASSERT_TRUE(seq.ok());
   EXPECT_FALSE(seq.value().hasTrajectory());
   for (double t : {0.0, 0.3, 1.0}) EXPECT_TRUE(samplePosition(seq.value(), t).isZero(0));
-  for (const auto& k : toJson(seq.value())["keys"]) EXPECT_FALSE(k.contains("position"));
+  const json written = toJson(seq.value());  // kept: a range over a temporary's member dangles
+  for (const auto& k : written["keys"]) EXPECT_FALSE(k.contains("position"));
 }
 
 TEST(HandshapeSequenceTrajectory, BadPositionsAreErrorsNamingTheKey) {
