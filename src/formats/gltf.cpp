@@ -428,6 +428,20 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
   const int input_accessor =
       b.accessor(input, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, input.size(), 0,
                  {static_cast<double>(input.front())}, {static_cast<double>(input.back())});
+  // One sampler (the shared times, `output` per sample) and its channel.
+  const auto addChannel = [&](int type, const std::vector<float>& output, int node,
+                              const char* path) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input_accessor;
+    sampler.output = b.accessor(output, TINYGLTF_COMPONENT_TYPE_FLOAT, type, samples.size(), 0);
+    sampler.interpolation = step ? "STEP" : "LINEAR";
+    anim.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    channel.target_node = node;
+    channel.target_path = path;
+    anim.channels.push_back(channel);
+  };
   for (std::size_t j = 0; j < kAnimatedNodes; ++j) {
     std::vector<float> output;
     output.reserve(4 * samples.size());
@@ -439,17 +453,7 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
       previous = q;
       for (double c : {q.x(), q.y(), q.z(), q.w()}) output.push_back(static_cast<float>(c));
     }
-    tinygltf::AnimationSampler sampler;
-    sampler.input = input_accessor;
-    sampler.output =
-        b.accessor(output, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, samples.size(), 0);
-    sampler.interpolation = step ? "STEP" : "LINEAR";
-    anim.samplers.push_back(sampler);
-    tinygltf::AnimationChannel channel;
-    channel.sampler = static_cast<int>(anim.samplers.size()) - 1;
-    channel.target_node = nodeOfSlot(j);
-    channel.target_path = "rotation";
-    anim.channels.push_back(channel);
+    addChannel(TINYGLTF_TYPE_VEC4, output, nodeOfSlot(j), "rotation");
   }
   // The root trajectory: the forearm node's translation, only when the
   // sequence has one (a sequence without positions holds the hand at the
@@ -460,17 +464,7 @@ Result<GltfFile> gltfFromSequence(const HandModel& model, const HandshapeSequenc
     for (const LocalPose& s : samples)
       for (Eigen::Index k = 0; k < 3; ++k)
         output.push_back(static_cast<float>(s.translation[kForearmSlot][k]));
-    tinygltf::AnimationSampler sampler;
-    sampler.input = input_accessor;
-    sampler.output =
-        b.accessor(output, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, samples.size(), 0);
-    sampler.interpolation = step ? "STEP" : "LINEAR";
-    anim.samplers.push_back(sampler);
-    tinygltf::AnimationChannel channel;
-    channel.sampler = static_cast<int>(anim.samplers.size()) - 1;
-    channel.target_node = static_cast<int>(kForearmNode);
-    channel.target_path = "translation";
-    anim.channels.push_back(channel);
+    addChannel(TINYGLTF_TYPE_VEC3, output, static_cast<int>(kForearmNode), "translation");
   }
   b.model.animations.push_back(anim);
   return finish(b, mesh != nullptr, settings);

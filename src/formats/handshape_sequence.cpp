@@ -1,6 +1,7 @@
 #include "handshape/formats/handshape_sequence.h"
 
 #include "handshape/core/assert.h"
+#include "handshape/formats/json_read.h"
 
 #include "json_text.h"
 #include <algorithm>
@@ -17,18 +18,6 @@ using nlohmann::json;
 constexpr double kMergeSeconds = 1e-3;
 
 std::string keyWhere(std::size_t i) { return "keys[" + std::to_string(i) + "]"; }
-
-Status rejectUnknown(const json& obj, const std::string& where,
-                     std::initializer_list<std::string_view> known) {
-  for (const auto& [key, _] : obj.items()) {
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string list;
-    for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-    return Error{(where.empty() ? key : where + "." + key) + ": unknown field (expected one of " +
-                 list + ")"};
-  }
-  return Ok{};
-}
 
 std::optional<Interpolation> interpolationFromName(std::string_view text) {
   for (Interpolation i :

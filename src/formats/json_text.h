@@ -1,9 +1,7 @@
 #pragma once
 // Private helpers shared by the JSON readers in src/formats: text → json
 // (handshape/formats/json_text.h) and the non-finite literals some writers
-// emit. The checks of values and members are handshape/formats/json_read.h
-// (not included here: handshape_sequence.cpp still has a rejectUnknown of its
-// own, which the toolkit's would make ambiguous).
+// emit. The checks of values and members are handshape/formats/json_read.h.
 
 #include "handshape/core/result.h"
 #include "handshape/formats/json_text.h"
