@@ -31,6 +31,8 @@ std::string_view name(LexiconErrorKind kind) {
       return "corrupt row";
     case LexiconErrorKind::Storage:
       return "storage";
+    case LexiconErrorKind::Unavailable:
+      return "unavailable";
     case LexiconErrorKind::Unauthenticated:
       return "unauthenticated";
     case LexiconErrorKind::Forbidden:
@@ -298,9 +300,15 @@ LexiconResult<Lexicon> Lexicon::open(const LexiconSettings& settings) {
     return LexiconError{LexiconErrorKind::BadInput, "lexicon: pool size " +
                                                         std::to_string(settings.pool_size) +
                                                         ": expected 1..100 connections"};
+  if (settings.statement_timeout_ms < 0)
+    return LexiconError{LexiconErrorKind::BadInput,
+                        "lexicon: statement timeout " +
+                            std::to_string(settings.statement_timeout_ms) +
+                            " ms: expected 0 (no limit) or more"};
   const lexicon_detail::StoreOptions options{.create = settings.create,
                                              .busy_timeout_ms = settings.busy_timeout_ms,
-                                             .pool_size = settings.pool_size};
+                                             .pool_size = settings.pool_size,
+                                             .statement_timeout_ms = settings.statement_timeout_ms};
   LexiconResult<std::unique_ptr<lexicon_detail::LexiconStore>> store =
       lexiconBackendOf(settings.path) == LexiconBackend::Postgres
           ? lexicon_detail::openPostgresStore(settings.path, options)

@@ -105,9 +105,10 @@ class LexiconStore {
 };
 
 struct StoreOptions {
-  bool create = true;          ///< create and migrate a new lexicon; false: it must exist
-  int busy_timeout_ms = 5000;  ///< how long a writer waits for another (or for a connection)
-  int pool_size = 8;           ///< PostgreSQL: connections at most
+  bool create = true;                ///< create and migrate a new lexicon; false: it must exist
+  int busy_timeout_ms = 5000;        ///< how long a writer waits for another (or for a connection)
+  int pool_size = 8;                 ///< PostgreSQL: connections at most
+  int statement_timeout_ms = 30000;  ///< PostgreSQL: statement_timeout; 0: no limit
 };
 
 LexiconResult<std::unique_ptr<LexiconStore>> openSqliteStore(const std::string& path,

@@ -62,7 +62,7 @@ std::string pgDescribe(const std::string& conninfo) {
 }
 
 LexiconResult<PGconn*> pgConnect(const std::string& conninfo, const std::string& name,
-                                 int lock_timeout_ms) {
+                                 const PgSessionSettings& session) {
   // Later keywords win over earlier ones: the connection string may set its
   // own timeout and application name, but the encoding is always UTF-8
   // (the lexicon's text is UTF-8, checked before it is written).
@@ -74,26 +74,30 @@ LexiconResult<PGconn*> pgConnect(const std::string& conninfo, const std::string&
   if (PQstatus(conn) != CONNECTION_OK) {
     std::string message = PQerrorMessage(conn);
     PQfinish(conn);
-    return LexiconError{LexiconErrorKind::Storage,
+    return LexiconError{LexiconErrorKind::Unavailable,
                         "lexicon " + name + ": cannot connect: " + oneLine(message)};
   }
-  const PgResult set = pgExec(conn, "SELECT set_config('lock_timeout', $1, false)",
-                              {std::to_string(lock_timeout_ms) + "ms"});
-  if (!pgOk(set)) {
-    std::string message = pgMessage(conn, set);
-    PQfinish(conn);
-    return LexiconError{LexiconErrorKind::Storage,
-                        "lexicon " + name + ": setting lock_timeout: " + message};
+  for (const auto& [setting, ms] : {std::pair{"lock_timeout", session.lock_timeout_ms},
+                                    std::pair{"statement_timeout", session.statement_timeout_ms}}) {
+    const PgResult set = pgExec(conn, "SELECT set_config($1, $2, false)",
+                                {std::string(setting), std::to_string(ms) + "ms"});
+    if (!pgOk(set)) {
+      std::string message = pgMessage(conn, set);
+      PQfinish(conn);
+      return LexiconError{LexiconErrorKind::Storage,
+                          "lexicon " + name + ": setting " + setting + ": " + message};
+    }
   }
   return conn;
 }
 
-PgPool::PgPool(std::string conninfo, std::string name, int size, int wait_ms, int lock_timeout_ms)
+PgPool::PgPool(std::string conninfo, std::string name, int size, int wait_ms,
+               PgSessionSettings session)
     : conninfo_(std::move(conninfo)),
       name_(std::move(name)),
       size_(size),
       wait_ms_(wait_ms),
-      lock_timeout_ms_(lock_timeout_ms) {}
+      session_(session) {}
 
 PgPool::~PgPool() {
   HANDSHAPE_ASSERT(static_cast<int>(idle_.size()) == open_,
@@ -133,7 +137,7 @@ LexiconResult<PgPool::Lease> PgPool::acquire() {
   }
   ++open_;
   lock.unlock();  // connecting takes a round trip or more; others may go on
-  LexiconResult<PGconn*> conn = pgConnect(conninfo_, name_, lock_timeout_ms_);
+  LexiconResult<PGconn*> conn = pgConnect(conninfo_, name_, session_);
   if (!conn) {
     std::lock_guard relock(mutex_);
     --open_;

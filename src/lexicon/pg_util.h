@@ -36,11 +36,21 @@ std::string pgMessage(PGconn* conn, const PgResult& r);
 /// not parse.
 std::string pgDescribe(const std::string& conninfo);
 
+/// What every connection of the lexicon sets for its session.
+struct PgSessionSettings {
+  /// lock_timeout: a writer waiting on a sign another holds gives up (Busy),
+  /// like SQLite's busy timeout (ms).
+  int lock_timeout_ms = 5000;
+  /// statement_timeout: a statement running longer is cancelled (Busy); 0:
+  /// no limit (ms).
+  int statement_timeout_ms = 30000;
+};
+
 /// Opens one connection for the lexicon: UTF-8, a connect timeout unless the
-/// string sets one, and lock_timeout = `lock_timeout_ms` (a writer waiting on
-/// a sign another holds gives up as Busy, like SQLite's busy timeout).
+/// string sets one, and the session settings. A server that cannot be
+/// reached is Unavailable.
 LexiconResult<PGconn*> pgConnect(const std::string& conninfo, const std::string& name,
-                                 int lock_timeout_ms);
+                                 const PgSessionSettings& session);
 
 /// A bounded pool of connections. acquire() hands out an idle connection,
 /// opens a new one while fewer than `size` are open, or waits up to
@@ -48,7 +58,7 @@ LexiconResult<PGconn*> pgConnect(const std::string& conninfo, const std::string&
 /// comes back inside a transaction, is closed instead of reused.
 class PgPool {
  public:
-  PgPool(std::string conninfo, std::string name, int size, int wait_ms, int lock_timeout_ms);
+  PgPool(std::string conninfo, std::string name, int size, int wait_ms, PgSessionSettings session);
   PgPool(const PgPool&) = delete;
   PgPool& operator=(const PgPool&) = delete;
   ~PgPool();
@@ -83,7 +93,7 @@ class PgPool {
   std::string name_;
   int size_;
   int wait_ms_;
-  int lock_timeout_ms_;
+  PgSessionSettings session_;
   std::mutex mutex_;
   std::condition_variable returned_;
   std::vector<PGconn*> idle_;

@@ -67,7 +67,8 @@ class PostgresStore final : public LexiconStore {
   PostgresStore(std::string conninfo, std::string name, const StoreOptions& options)
       : name_(name),
         pool_(std::move(conninfo), std::move(name), options.pool_size, options.busy_timeout_ms,
-              options.busy_timeout_ms) {}
+              {.lock_timeout_ms = options.busy_timeout_ms,
+               .statement_timeout_ms = options.statement_timeout_ms}) {}
 
   PgPool& pool() { return pool_; }
 
@@ -284,7 +285,7 @@ class PostgresStore final : public LexiconStore {
     // lock_not_available (lock_timeout), query_canceled, too_many_connections.
     const bool busy = state == "55P03" || state == "57014" || state == "53300";
     if (PQstatus(conn) != CONNECTION_OK || state.starts_with("08"))
-      return {LexiconErrorKind::Storage,
+      return {LexiconErrorKind::Unavailable,
               "lexicon " + name_ + ": " + what + ": lost the connection: " + pgMessage(conn, r)};
     return {busy ? LexiconErrorKind::Busy : LexiconErrorKind::Storage,
             "lexicon " + name_ + ": " + what + ": " + pgMessage(conn, r)};

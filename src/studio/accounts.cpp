@@ -66,6 +66,32 @@ bool isPublicApiPath(const std::string& path) {
   return path == "/api/health" || path == "/api/login" || path == "/api/me";
 }
 
+// The HTTP status a lexicon failure is answered with (docs/studio.md,
+// "Errors and limits").
+int httpStatus(LexiconErrorKind kind) {
+  switch (kind) {
+    case LexiconErrorKind::BadInput:
+      return 400;
+    case LexiconErrorKind::NotFound:
+      return 404;
+    case LexiconErrorKind::Conflict:
+      return 409;
+    case LexiconErrorKind::Busy:
+      return 503;
+    case LexiconErrorKind::CorruptRow:
+      return 500;
+    case LexiconErrorKind::Storage:
+      return 500;
+    case LexiconErrorKind::Unavailable:
+      return 503;
+    case LexiconErrorKind::Unauthenticated:
+      return 401;
+    case LexiconErrorKind::Forbidden:
+      return 403;
+  }
+  return 500;
+}
+
 std::optional<std::pair<int, std::string>> accountRefusal(const Lexicon& lexicon,
                                                           const httplib::Request& req,
                                                           std::optional<Session>* session) {
@@ -76,7 +102,7 @@ std::optional<std::pair<int, std::string>> accountRefusal(const Lexicon& lexicon
     if (found) {
       *session = std::move(found).value();
     } else if (found.kind() != LexiconErrorKind::Unauthenticated) {
-      return std::pair{found.kind() == LexiconErrorKind::Busy ? 503 : 500, found.error()};
+      return std::pair{httpStatus(found.kind()), found.error()};
     }
   }
   if (isPublicApiPath(req.path)) return std::nullopt;

@@ -44,6 +44,10 @@ bool isPublicApiPath(const std::string& path);
 /// may go on (a public path, with or without a session), or why not
 /// (status, message): 401 without a valid session, 403 for a write whose
 /// X-CSRF-Token header is not the session's.
+/// The HTTP status for a lexicon failure: 400 bad input, 404, 409, 503
+/// busy or unavailable, 401, 403, else 500.
+int httpStatus(LexiconErrorKind kind);
+
 std::optional<std::pair<int, std::string>> accountRefusal(const Lexicon& lexicon,
                                                           const httplib::Request& req,
                                                           std::optional<Session>* session);

@@ -47,31 +47,10 @@ void sendError(httplib::Response& res, int status, const std::string& message,
   sendJson(res, status, extra);
 }
 
-int httpStatus(LexiconErrorKind kind) {
-  switch (kind) {
-    case LexiconErrorKind::BadInput:
-      return 400;
-    case LexiconErrorKind::NotFound:
-      return 404;
-    case LexiconErrorKind::Conflict:
-      return 409;
-    case LexiconErrorKind::Busy:
-      return 503;
-    case LexiconErrorKind::CorruptRow:
-      return 500;
-    case LexiconErrorKind::Storage:
-      return 500;
-    case LexiconErrorKind::Unauthenticated:
-      return 401;
-    case LexiconErrorKind::Forbidden:
-      return 403;
-  }
-  return 500;
-}
-
 template <class T>
 void sendFailure(httplib::Response& res, const LexiconResult<T>& r) {
-  sendError(res, httpStatus(r.kind()), r.error(), {{"kind", std::string(name(r.kind()))}});
+  sendError(res, studio_detail::httpStatus(r.kind()), r.error(),
+            {{"kind", std::string(name(r.kind()))}});
 }
 
 const char* statusText(int status) {

@@ -44,7 +44,11 @@ enum class LexiconErrorKind {
   Conflict,    ///< the sign changed since the revision the caller edited (409)
   Busy,        ///< another writer held the file or sign, or every pooled connection, too long (503)
   CorruptRow,  ///< a stored row fails validation (500); names table, row id, column
-  Storage,     ///< the database failed: disk full, I/O, not a lexicon, server down (500)
+  Storage,     ///< the database failed: disk full, I/O, not a lexicon (500)
+  /// PostgreSQL: the server cannot be reached, or the connection to it was
+  /// lost mid-call (503: try again; a save retried on top of the same base
+  /// revision is refused with 409 if the first one did land).
+  Unavailable,
   Unauthenticated,  ///< wrong name or password, or no valid session (401)
   Forbidden,        ///< the user's role does not allow it (403)
 };
@@ -150,6 +154,12 @@ struct LexiconSettings {
   /// How long a writer waits for another (SQLite's busy timeout; PostgreSQL's
   /// lock_timeout), and for a free pooled connection.
   int busy_timeout_ms = 5000;
+  /// PostgreSQL: a statement running longer than this is cancelled (the
+  /// server's statement_timeout) and the call gets Busy, so that one stuck
+  /// query cannot hold a pooled connection for ever. Every statement the
+  /// lexicon runs is one row or one index scan, milliseconds even for large
+  /// lexicons (docs/studio.md, "Load"); 0: no limit.
+  int statement_timeout_ms = 30000;
   /// PostgreSQL: the most connections this Lexicon opens (1..100). Each
   /// studio process has its own pool; the server's max_connections bounds the
   /// sum.

@@ -61,7 +61,7 @@ TEST(LexiconPostgres, AServerThatIsDownIsAClearErrorNamingIt) {
   LexiconResult<Lexicon> l = Lexicon::open(
       {.path = "host=127.0.0.1 port=1 dbname=signs user=ana password=secret connect_timeout=5"});
   ASSERT_FALSE(l.ok());
-  EXPECT_EQ(l.kind(), LexiconErrorKind::Storage);
+  EXPECT_EQ(l.kind(), LexiconErrorKind::Unavailable);  // the studio's 503: try again later
   EXPECT_TRUE(contains(l.error(), "host=127.0.0.1 port=1 dbname=signs user=ana")) << l.error();
   EXPECT_TRUE(contains(l.error(), "cannot connect")) << l.error();
   EXPECT_FALSE(contains(l.error(), "secret")) << l.error();
@@ -248,6 +248,70 @@ TEST_F(LexiconPostgresServer, ConnectionsTheServerDroppedAreReplaced) {
   LexiconResult<Revision> write = l.reviseSign(id, sign("SURVIVOR 2"), 1);
   ASSERT_TRUE(write.ok()) << write.error();
   EXPECT_EQ(l.history(id).value().size(), 2u);
+}
+
+// A write waiting on a sign another session holds, whose own connection the
+// server then ends (a restart, an administrator): Unavailable, not a storage
+// failure, so the studio answers 503 and the client may try again.
+TEST_F(LexiconPostgresServer, AConnectionLostMidWriteIsUnavailable) {
+  const std::string db = storage.fresh();
+  Lexicon l = Lexicon::open({.path = db, .busy_timeout_ms = 20000, .pool_size = 1}).value();
+  const std::int64_t id = l.createSign(sign("HELD")).value().sign_id;
+  std::unique_ptr<RawDb> holder = RawDb::open(db);
+  ASSERT_TRUE(
+      holder->exec("BEGIN; SELECT id FROM signs WHERE id = " + std::to_string(id) + " FOR UPDATE;"))
+      << holder->error();
+  std::atomic<bool> done{false};
+  LexiconErrorKind kind = LexiconErrorKind::BadInput;
+  std::string message;
+  std::thread writer([&] {
+    LexiconResult<Revision> r = l.reviseSign(id, sign("HELD 2"), 1);
+    if (!r.ok()) {
+      kind = r.kind();
+      message = r.error();
+    }
+    done = true;
+  });
+  // Once the write waits on the lock, end the lexicon's connection.
+  std::unique_ptr<RawDb> admin = RawDb::open(db);
+  for (int i = 0; i < 200 && !done; ++i) {
+    if (admin->scalar("SELECT count(*) FROM pg_stat_activity WHERE application_name = "
+                      "'handshape' AND wait_event_type = 'Lock'") == "1") {
+      admin->scalar(
+          "SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE "
+          "application_name = 'handshape'");
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  writer.join();
+  holder->exec("ROLLBACK;");
+  EXPECT_EQ(kind, LexiconErrorKind::Unavailable) << message;
+  EXPECT_TRUE(contains(message, "lost the connection")) << message;
+  // Nothing was written, and the next call works on a new connection.
+  EXPECT_EQ(l.history(id).value().size(), 1u);
+}
+
+// A statement that runs past statement_timeout is cancelled by the server:
+// Busy (503), and the connection goes on serving.
+TEST_F(LexiconPostgresServer, AStatementPastItsTimeoutIsCancelledAsBusy) {
+  const std::string db = storage.fresh();
+  Lexicon l =
+      Lexicon::open(
+          {.path = db, .busy_timeout_ms = 20000, .statement_timeout_ms = 300, .pool_size = 1})
+          .value();
+  const std::int64_t id = l.createSign(sign("SLOW")).value().sign_id;
+  std::unique_ptr<RawDb> holder = RawDb::open(db);
+  ASSERT_TRUE(
+      holder->exec("BEGIN; SELECT id FROM signs WHERE id = " + std::to_string(id) + " FOR UPDATE;"))
+      << holder->error();
+  // The lock is held far longer than the statement may wait (lock_timeout is 20 s).
+  LexiconResult<Revision> r = l.reviseSign(id, sign("SLOW 2"), 1);
+  holder->exec("ROLLBACK;");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.kind(), LexiconErrorKind::Busy) << r.error();
+  EXPECT_TRUE(contains(r.error(), "statement timeout")) << r.error();
+  EXPECT_TRUE(l.reviseSign(id, sign("SLOW 2"), 1).ok());
 }
 
 class LexiconKeptIds : public ::testing::TestWithParam<TestBackend> {
