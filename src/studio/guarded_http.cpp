@@ -246,7 +246,11 @@ class GuardedServer::Pool final : public httplib::TaskQueue {
   void enqueue(std::function<void()> fn) override {
     {
       std::lock_guard lock(mutex_);
-      if (jobs_.size() < server_.limits_.max_waiting) {
+      // Queued jobs that idle workers are about to take are not waiting for
+      // a worker: without them in the sum, a burst of connections arriving
+      // before the idle workers wake would be refused while workers are free.
+      const std::size_t idle = workers_ - std::min(working_, workers_);
+      if (jobs_.size() < server_.limits_.max_waiting + idle) {
         jobs_.push_back(std::move(fn));
         update();
         wake_.notify_one();

@@ -142,6 +142,33 @@ TEST_F(StudioSlowClients, ConnectionsBeyondTheWaitingBoundGet503) {
       << reply;
 }
 
+// The bound counts connections waiting for a worker, not those an idle
+// worker is about to take: with no connection allowed to wait, each still
+// reaches a free worker (a burst arriving before the idle workers wake was
+// once refused with 503 while workers were free).
+TEST_F(StudioSlowClients, ConnectionsForIdleWorkersAreNeverRefused) {
+  StudioSettings s;
+  s.threads = 2;
+  s.max_waiting_connections = 0;
+  start(s);
+  for (int i = 0; i < 20; ++i) {
+    const int fd = connectTo(server_->port());
+    ASSERT_GE(fd, 0);
+    const std::string request =
+        "GET /api/health HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n";
+    ASSERT_EQ(send(fd, request.data(), request.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(request.size()));
+    timeval timeout{10, 0};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    std::string reply;
+    char buffer[1024];
+    for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
+      reply.append(buffer, static_cast<std::size_t>(n));
+    close(fd);
+    EXPECT_TRUE(reply.starts_with("HTTP/1.1 200")) << "connection " << i << ": " << reply;
+  }
+}
+
 // Reads replies from fd until `count` complete ones (by Content-Length) or
 // the connection ends.
 std::vector<std::string> readReplies(int fd, std::size_t count) {
