@@ -28,7 +28,8 @@ set(model_sources
   model/hand_model.cpp
   controls/controls.cpp controls/orientation.cpp
   kinematics/forward_kinematics.cpp kinematics/landmarks_batch.cpp
-  formats/handshape_json.cpp formats/json_text.cpp formats/pose_json.cpp)
+  formats/handshape_json.cpp formats/json_text.cpp formats/pose_json.cpp
+  library/collision.cpp)  # the capsule radii the page draws (partRadii)
 list(TRANSFORM model_sources PREPEND ${HANDSHAPE_ROOT}/src/)
 
 add_executable(handshape_model handshape_wasm.cpp ${model_sources})

@@ -12,6 +12,7 @@
 #include "handshape/controls/controls.h"
 #include "handshape/formats/pose_json.h"
 #include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/library/collision.h"
 #include "handshape/model/hand_model.h"
 
 #include <emscripten/emscripten.h>
@@ -45,6 +46,12 @@ EMSCRIPTEN_KEEPALIVE const char* hs_model_json() {
   nlohmann::json parents = nlohmann::json::array();
   for (int p : kBodyParents) parents.push_back(p);
   j["body_parents"] = std::move(parents);
+  // The page's capsule stand-in: body b (1..15) is Part b-1 (collision.h),
+  // the collision capsules' own radii; the palm (body 0) is drawn as a slab.
+  nlohmann::json radii = nlohmann::json::array({nullptr});
+  const std::array<double, kPartCount> part = partRadii(model);
+  for (int b = 1; b < kBodyCount; ++b) radii.push_back(part[static_cast<std::size_t>(b - 1)]);
+  j["capsule_radii"] = std::move(radii);
   scratch() = j.dump();
   return scratch().c_str();
 }

@@ -16,19 +16,6 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 const SPANS = [null, [1, 2], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [9, 10], [10, 11], [11, 12],
                [13, 14], [14, 15], [15, 16], [17, 18], [18, 19], [19, 20]];
 
-// Capsule radii (mm). Fingers: half the model's width at the PIP (proximal),
-// at the DIP (middle), and 0.43 of the DIP width (distal; Sancho-Bru's distal
-// to middle phalanx breadth/depth ratio). Thumb: fractions of hand breadth
-// from the same source (docs/studio.md).
-function radii(info) {
-  const hb = info.hand_breadth;
-  const r = [0, 0.125 * hb, 0.1145 * hb, 0.106 * hb];
-  for (const f of ['index', 'middle', 'ring', 'pinky']) {
-    const g = info.fingers[f];
-    r.push(g.width_pip / 2, g.width_dip / 2, 0.43 * g.width_dip);
-  }
-  return r;
-}
 
 // Framing (frame): room around the landmarks, mm, about a finger's thickness
 // (the landmarks are on the bones' axes, the skin is around them).
@@ -69,7 +56,9 @@ export class HandView {
     const neutral = this.model.pose(info.controls.map(c => c.neutral), false);
     const lm = i => new THREE.Vector3(neutral.landmarks[3 * i], neutral.landmarks[3 * i + 1], neutral.landmarks[3 * i + 2]);
     const skin = new THREE.MeshStandardMaterial({ color: 0xd9a27e, roughness: 0.65 });
-    const r = radii(info);
+    // The collision capsules' radii, from the model (wasm: partRadii,
+    // library/collision.h): body b's radius, mm; the palm is the slab below.
+    const r = info.capsule_radii;
     this.bodies = [];
     for (let b = 0; b < this.model.bodyCount; ++b) {
       const group = new THREE.Group();

@@ -43,10 +43,28 @@ Body body(Part p) {
   return i < 15 ? static_cast<Body>(i + 1) : Body::Palm;
 }
 
+std::array<double, kPartCount> partRadii(const HandModel& model, const CapsuleSettings& settings) {
+  const double HB = model.handBreadth();
+  std::array<double, kPartCount> r{};
+  r[index(Part::ThumbMetacarpal)] = settings.thumb_metacarpal_radius_per_hb * HB;
+  r[index(Part::ThumbProximal)] = settings.thumb_proximal_radius_per_hb * HB;
+  r[index(Part::ThumbDistal)] = settings.thumb_distal_radius_per_hb * HB;
+  for (Finger f : kFingers) {
+    const FingerGeometry& g = model.finger(f);
+    const std::size_t p = index(proximalPart(f));
+    r[p] = settings.proximal_radius_per_pip_width * g.width_pip;
+    r[p + 1] = settings.middle_radius_per_dip_width * g.width_dip;
+    r[p + 2] = settings.distal_radius_per_dip_width * g.width_dip;
+    r[index(palmPart(f))] = settings.palm_radius_per_pip_width * g.width_pip;
+  }
+  return r;
+}
+
 HandCapsules handCapsules(const HandModel& model, const HandPose& pose,
                           const CapsuleSettings& settings) {
   const auto& L = pose.landmarks;
   const double HB = model.handBreadth(), HL = model.handLength();
+  const std::array<double, kPartCount> radii = partRadii(model, settings);
   HandCapsules out;
   auto distal = [](const Vec3& joint, const Vec3& tip, double radius) {
     // Stop the axis one radius short of the tip so the surface reaches it.
@@ -56,23 +74,22 @@ HandCapsules handCapsules(const HandModel& model, const HandPose& pose,
     return Capsule{joint, joint + (length > 0 ? d * (keep / length) : d), radius};
   };
   auto at = [&](Landmark l) { return L[index(l)]; };
+  const auto part = [&](Part p) { return radii[index(p)]; };
   out.parts[index(Part::ThumbMetacarpal)] = {at(Landmark::ThumbCmc), at(Landmark::ThumbMcp),
-                                             settings.thumb_metacarpal_radius_per_hb * HB};
+                                             part(Part::ThumbMetacarpal)};
   out.parts[index(Part::ThumbProximal)] = {at(Landmark::ThumbMcp), at(Landmark::ThumbIp),
-                                           settings.thumb_proximal_radius_per_hb * HB};
-  out.parts[index(Part::ThumbDistal)] = distal(at(Landmark::ThumbIp), at(Landmark::ThumbTip),
-                                               settings.thumb_distal_radius_per_hb * HB);
+                                           part(Part::ThumbProximal)};
+  out.parts[index(Part::ThumbDistal)] =
+      distal(at(Landmark::ThumbIp), at(Landmark::ThumbTip), part(Part::ThumbDistal));
   for (Finger f : kFingers) {
-    const FingerGeometry& g = model.finger(f);
     const std::size_t l = index(mcpLandmark(f));
     const std::size_t p = index(proximalPart(f));
-    out.parts[p] = {L[l], L[l + 1], settings.proximal_radius_per_pip_width * g.width_pip};
-    out.parts[p + 1] = {L[l + 1], L[l + 2], settings.middle_radius_per_dip_width * g.width_dip};
-    out.parts[p + 2] =
-        distal(L[l + 2], L[l + 3], settings.distal_radius_per_dip_width * g.width_dip);
+    out.parts[p] = {L[l], L[l + 1], radii[p]};
+    out.parts[p + 1] = {L[l + 1], L[l + 2], radii[p + 1]};
+    out.parts[p + 2] = distal(L[l + 2], L[l + 3], radii[p + 2]);
     const Vec3 cmc(0.0, settings.palm_cmc_y_per_hb[index(f)] * HB, settings.palm_cmc_z_per_hl * HL);
     out.parts[index(palmPart(f))] = {pose.bodies[index(Body::Palm)].apply(cmc), L[l],
-                                     settings.palm_radius_per_pip_width * g.width_pip};
+                                     part(palmPart(f))};
   }
   return out;
 }

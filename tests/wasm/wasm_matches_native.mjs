@@ -90,6 +90,16 @@ for (let p = 0; p < poses; ++p) {
   }
 }
 fs.rmSync(tmp, { recursive: true, force: true });
+// The page draws its capsules with the collision capsules' radii from the
+// model (partRadii): the palm none, a finger's proximal phalanx half its PIP
+// width (docs/handshapes.md), every other body a positive radius.
+const radii = model.capsule_radii;
+if (!Array.isArray(radii) || radii.length !== bodyCount || radii[0] !== null ||
+    radii.slice(1).some(r => !(r > 0)) ||
+    Math.abs(radii[4] - model.fingers.index.width_pip / 2) > 1e-12) {
+  console.error(`capsule_radii: ${JSON.stringify(radii)}`);
+  ++failures;
+}
 console.log(`${poses} poses: largest position difference ${worst.toExponential(2)} mm, ` +
             `largest quaternion difference ${worstQ.toExponential(2)}`);
 if (worst > 1e-9) { console.error('positions differ by more than 1e-9 mm'); ++failures; }

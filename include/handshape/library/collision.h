@@ -101,6 +101,12 @@ struct HandCapsules {
   const Capsule& operator[](Part p) const { return parts[index(p)]; }
 };
 
+/// Each part's capsule radius (mm), indexed by Part: the one statement of
+/// the radii, used by handCapsules and by the studio page's capsule drawing
+/// (the WebAssembly model's `capsule_radii`, docs/studio.md).
+std::array<double, kPartCount> partRadii(const HandModel& model,
+                                         const CapsuleSettings& settings = {});
+
 /// Capsules of a right-hand pose in the palm frame (default PoseOptions).
 HandCapsules handCapsules(const HandModel& model, const HandPose& pose,
                           const CapsuleSettings& settings = {});

@@ -58,6 +58,23 @@ TEST(HandCapsules, RadiiComeFromTheModelWidthsAndTipsEndAtTheTipLandmark) {
   EXPECT_DOUBLE_EQ(c[Part::ThumbDistal].radius, s.thumb_distal_radius_per_hb * model.handBreadth());
 }
 
+// partRadii is the one statement of the radii: the posed capsules have them,
+// for a hand of another size too.
+TEST(HandCapsules, TheirRadiiArePartRadii) {
+  HandModelSettings small;
+  small.hand_length_mm = 170;
+  small.hand_breadth_mm = 75;
+  for (const HandModel& model : {HandModel::standard(), HandModel::create(small).value()}) {
+    HandPose pose;
+    poseFromControls(model, HandshapeControls{}, pose);
+    const HandCapsules c = handCapsules(model, pose);
+    const std::array<double, kPartCount> r = partRadii(model);
+    for (int p = 0; p < kPartCount; ++p)
+      EXPECT_EQ(c.parts[static_cast<std::size_t>(p)].radius, r[static_cast<std::size_t>(p)])
+          << name(static_cast<Part>(p));
+  }
+}
+
 TEST(CollisionPairs, LeaveOutPartsOfOneBodyAndPartsJoinedAtAJoint) {
   auto listed = [](Part a, Part b) {
     const auto pairs = collisionPairs();
