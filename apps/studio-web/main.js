@@ -57,7 +57,7 @@ class Studio {
     this.undoStack = [];
     this.redoStack = [];
     this.openSign = null;  // {id, revision, gloss}
-    this.compare = null;  // {name, values}: the hand drawn over this one (Compare)
+    this.compare = null;  // {name, values, posedLeft}: the hand drawn over this one (Compare)
     this.spelling = null;  // the Spell box's word: POST /api/spell's answer, frame, playing
     this.library = [];
     this.lastPose = null;
@@ -350,7 +350,7 @@ class Studio {
   // hand, with every control that differs listed and taken over in one click
   // (an edit like any other: Undo takes it back).
   startCompare(name, handshape) {
-    this.compare = { name, values: this.valuesOf(handshape) };
+    this.compare = { name, values: this.valuesOf(handshape), posedLeft: null };
     this.renderCompare();
     setStatus(`Comparing with ${name}`);
   }
@@ -369,7 +369,12 @@ class Studio {
       return;
     }
     const { name, values } = this.compare;
-    this.view.setGhost(this.model.pose(values, this.left).bodies, this.left);
+    // The compared hand moves only when the hand (right/left) changes; the
+    // list below follows every edit.
+    if (this.compare.posedLeft !== this.left) {
+      this.view.setGhost(this.model.pose(values, this.left).bodies, this.left);
+      this.compare.posedLeft = this.left;
+    }
     const differing = this.controls.map((c, i) => i).filter(i => Math.abs(this.values[i] - values[i]) >= SAME_DEG);
     summary.textContent = differing.length
       ? `${name} is drawn in blue over this hand; ${differing.length} control${differing.length > 1 ? 's differ' : ' differs'}:`
@@ -454,7 +459,7 @@ class Studio {
         t0 = now;
         f = 0;
       }
-      if (f !== s.frame || f === first) this.showSpellFrame(f);
+      this.showSpellFrame(f);
       requestAnimationFrame(tick);
     };
     requestAnimationFrame(tick);

@@ -34,6 +34,19 @@ inline int connectTo(int port) {
   return fd;
 }
 
+/// Everything the server sends on fd until it closes the connection (or 10 s
+/// pass with nothing new); closes fd.
+inline std::string readUntilClosed(int fd) {
+  timeval timeout{10, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  std::string reply;
+  char buffer[1024];
+  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
+    reply.append(buffer, static_cast<std::size_t>(n));
+  close(fd);
+  return reply;
+}
+
 /// True if the server has closed (or reset) fd; drains what it sent.
 inline bool closedByPeer(int fd) {
   pollfd p{fd, POLLIN, 0};

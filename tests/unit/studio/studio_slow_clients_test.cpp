@@ -27,6 +27,7 @@ namespace {
 using nlohmann::json;
 using testing::closedByPeer;
 using testing::connectTo;
+using testing::readUntilClosed;
 using testing::TempDir;
 using testing::Tricklers;
 
@@ -126,13 +127,7 @@ TEST_F(StudioSlowClients, ConnectionsBeyondTheWaitingBoundGet503) {
   }
   const int fd = connectTo(server_->port());
   ASSERT_GE(fd, 0);
-  timeval timeout{10, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  std::string reply;
-  char buffer[1024];
-  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
-    reply.append(buffer, static_cast<std::size_t>(n));
-  close(fd);
+  const std::string reply = readUntilClosed(fd);
   for (int h : holders) close(h);
   EXPECT_TRUE(reply.starts_with("HTTP/1.1 503")) << reply;
   const auto body = reply.find("\r\n\r\n");
@@ -158,13 +153,7 @@ TEST_F(StudioSlowClients, ConnectionsForIdleWorkersAreNeverRefused) {
         "GET /api/health HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n";
     ASSERT_EQ(send(fd, request.data(), request.size(), MSG_NOSIGNAL),
               static_cast<ssize_t>(request.size()));
-    timeval timeout{10, 0};
-    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    std::string reply;
-    char buffer[1024];
-    for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
-      reply.append(buffer, static_cast<std::size_t>(n));
-    close(fd);
+    const std::string reply = readUntilClosed(fd);
     EXPECT_TRUE(reply.starts_with("HTTP/1.1 200")) << "connection " << i << ": " << reply;
   }
 }
