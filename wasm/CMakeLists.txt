@@ -43,5 +43,5 @@ target_compile_options(handshape_model PRIVATE -O2 -Wno-unknown-warning-option
 target_link_options(handshape_model PRIVATE -O2
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createHandshapeModel -sENVIRONMENT=web,node
   -sALLOW_MEMORY_GROWTH=1 -sFILESYSTEM=0
-  "-sEXPORTED_FUNCTIONS=_malloc,_free,_hs_control_count,_hs_body_count,_hs_landmark_count,_hs_model_json,_hs_pose"
+  "-sEXPORTED_FUNCTIONS=_malloc,_free,_hs_control_count,_hs_body_count,_hs_landmark_count,_hs_model_json,_hs_look_json,_hs_pose"
   "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,HEAPF64")

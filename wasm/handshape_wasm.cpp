@@ -13,6 +13,7 @@
 #include "handshape/formats/pose_json.h"
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/library/collision.h"
+#include "handshape/mesh/hand_look.h"
 #include "handshape/model/hand_model.h"
 
 #include <emscripten/emscripten.h>
@@ -52,6 +53,32 @@ EMSCRIPTEN_KEEPALIVE const char* hs_model_json() {
   const std::array<double, kPartCount> part = partRadii(model);
   for (int b = 1; b < kBodyCount; ++b) radii.push_back(part[static_cast<std::size_t>(b - 1)]);
   j["capsule_radii"] = std::move(radii);
+  scratch() = j.dump();
+  return scratch().c_str();
+}
+
+/// How the hand looks (mesh/hand_look.h), for the page's three.js view: the
+/// same skin, nails, backdrop and camera-fixed lights as the native renders.
+/// Colours of surfaces sRGB; lights and ambient linear, as the native shader
+/// uses them. The pointer stays valid until the next call that returns text.
+EMSCRIPTEN_KEEPALIVE const char* hs_look_json() {
+  using namespace handshape;
+  auto rgb = [](const look::Rgb& c) { return nlohmann::json::array({c[0], c[1], c[2]}); };
+  nlohmann::json lights = nlohmann::json::array();
+  for (const look::Light& l : look::kLights)
+    lights.push_back({{"toward_light", rgb(l.toward_light)}, {"radiance", rgb(l.radiance)}});
+  const nlohmann::json j = {
+      {"skin_srgb", rgb(look::kSkinSrgb)},
+      {"nail_srgb", rgb(look::kNailSrgb)},
+      {"nail_edges", {look::kNailEdgeLow, look::kNailEdgeHigh}},
+      {"background_top_srgb", rgb(look::kBackgroundTopSrgb)},
+      {"background_bottom_srgb", rgb(look::kBackgroundBottomSrgb)},
+      {"lights", std::move(lights)},
+      {"ambient",
+       {{"sky", rgb(look::kAmbientSky)},
+        {"ground", rgb(look::kAmbientGround)},
+        {"strength", look::kAmbientStrength}}},
+  };
   scratch() = j.dump();
   return scratch().c_str();
 }

@@ -6,6 +6,8 @@ import createHandshapeModel from '/wasm/handshape_model.js';
 export async function loadModel() {
   const M = await createHandshapeModel();
   const info = JSON.parse(M.UTF8ToString(M._hs_model_json()));
+  // Skin, nails, backdrop and lights: the native renders' look (view.js).
+  const look = JSON.parse(M.UTF8ToString(M._hs_look_json()));
   const controlCount = M._hs_control_count();
   const bodyCount = M._hs_body_count();
   const landmarkCount = M._hs_landmark_count();
@@ -15,6 +17,7 @@ export async function loadModel() {
   const clamps = M._malloc(8 * 3 * controlCount);
   return {
     info,  // modelJson + controls [{name, min, max, neutral}], body_names, body_parents
+    look,  // mesh/hand_look.h as JSON
     controlCount, bodyCount, landmarkCount,
     /// values: 16 degrees in control order; left: boolean. Returns views that
     /// stay valid until the next call.

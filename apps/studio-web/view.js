@@ -21,21 +21,41 @@ const SPANS = [null, [1, 2], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [9, 10], [1
 // (the landmarks are on the bones' axes, the skin is around them).
 const FRAME_MARGIN_MM = 15;
 
+// The view presets: where the camera looks from, palm frame (x out of the
+// palm, y toward the thumb, z toward the fingers), for a right hand held in
+// the citation form (fingers up, palm toward the person watching).
+//   viewer: as the person you sign with sees the hand, facing the palm, a
+//     little from the thumb side and above: the signer's hand as in a mirror.
+//   own: as the signer sees their own hand, from behind and above it, from
+//     the body's midline (the thumb's side of a right hand).
+const VIEW_DIRECTIONS = {
+  viewer: [1, 0.35, 0.25], own: [-1, 0.45, 0.6], palm: [1, 0, 0], side: [0, 1, 0.05], top: [0.05, 0, 1],
+};
+
+// Narkowicz's fit of the ACES filmic curve, the native renderer's tone curve
+// (src/render/renderer.cpp), in place of three.js's own ACES fit, so that the
+// page's hand has the renders' contrast.
+THREE.ShaderChunk.tonemapping_pars_fragment = THREE.ShaderChunk.tonemapping_pars_fragment.replace(
+  /vec3 CustomToneMapping\( vec3 color \) \{[^}]*\}/,
+  'vec3 CustomToneMapping( vec3 color ) { color *= toneMappingExposure; ' +
+  'return saturate( ( color * ( 2.51 * color + 0.03 ) ) / ( color * ( 2.43 * color + 0.59 ) + 0.14 ) ); }');
+
+const srgb = c => new THREE.Color().setRGB(c[0], c[1], c[2], THREE.SRGBColorSpace);
+const linear = (c, k = 1) => new THREE.Color().setRGB(k * c[0], k * c[1], k * c[2], THREE.LinearSRGBColorSpace);
+
 export class HandView {
   constructor(holder, model) {
     this.model = model;
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(0xf2f1ee);
+    this.renderer.toneMapping = THREE.CustomToneMapping;
     holder.appendChild(this.renderer.domElement);
     this.holder = holder;
     this.scene = new THREE.Scene();
     this.camera = new THREE.PerspectiveCamera(35, 1, 5, 5000);
     this.camera.up.set(0, 0, 1);
-    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8170, 1.6));
-    const key = new THREE.DirectionalLight(0xffffff, 1.8);
-    key.position.set(300, 150, 400);
-    this.scene.add(key);
+    this.scene.add(this.camera);
+    this.light(model.look);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 0, 85);
     this.controls.addEventListener('change', () => this.requestRender());
@@ -48,14 +68,43 @@ export class HandView {
     this.lastPose = null;
     new ResizeObserver(() => this.resize()).observe(holder);
     this.resize();
-    this.setView('signer');
+    this.setView('viewer');
   }
 
+  /// The native renders' look (mesh/hand_look.h, through the WebAssembly
+  /// model's hs_look_json): their backdrop, and their rig of three lights
+  /// fixed to the camera, so the hand is lit alike from every view, plus a
+  /// sky/ground ambient about the view's up. three.js's diffuse term divides
+  /// by pi where the native shader does not, hence the factor pi.
+  light(look) {
+    this.look = look;
+    const gradient = document.createElement('canvas');
+    gradient.width = 1;
+    gradient.height = 64;
+    const g = gradient.getContext('2d');
+    const fill = g.createLinearGradient(0, 0, 0, 64);
+    const css = c => `rgb(${c.map(v => Math.round(255 * v)).join(',')})`;
+    fill.addColorStop(0, css(look.background_top_srgb));
+    fill.addColorStop(1, css(look.background_bottom_srgb));
+    g.fillStyle = fill;
+    g.fillRect(0, 0, 1, 64);
+    this.scene.background = new THREE.CanvasTexture(gradient);
+    this.scene.background.colorSpace = THREE.SRGBColorSpace;
+    for (const l of look.lights) {
+      const light = new THREE.DirectionalLight(linear(l.radiance, Math.PI), 1);
+      light.position.set(...l.toward_light);  // camera space: x right, y up, toward the viewer +z
+      this.camera.add(light);
+      this.camera.add(light.target);  // at the camera: the light shines along -toward_light
+    }
+    const a = look.ambient;
+    this.ambient = new THREE.HemisphereLight(linear(a.sky), linear(a.ground), Math.PI * a.strength);
+    this.scene.add(this.ambient);
+  }
   buildHand() {
     const info = this.model.info;
     const neutral = this.model.pose(info.controls.map(c => c.neutral), false);
     const lm = i => new THREE.Vector3(neutral.landmarks[3 * i], neutral.landmarks[3 * i + 1], neutral.landmarks[3 * i + 2]);
-    const skin = new THREE.MeshStandardMaterial({ color: 0xd9a27e, roughness: 0.65 });
+    const skin = new THREE.MeshStandardMaterial({ color: srgb(this.model.look.skin_srgb), roughness: 0.6 });
     // The collision capsules' radii, from the model (wasm: partRadii,
     // library/collision.h): body b's radius, mm; the palm is the slab below.
     const r = info.capsule_radii;
@@ -176,7 +225,11 @@ export class HandView {
     }
     mesh.removeFromParent();
     mesh.frustumCulled = false;  // its bounds are those of the bind pose
-    mesh.material = new THREE.MeshStandardMaterial({ color: 0xd9a27e, roughness: 0.6 });
+    // The file's colours: skin and nails per vertex (COLOR_0, the same look
+    // as the native renders; docs/file_formats.md, "glTF").
+    mesh.material = new THREE.MeshStandardMaterial({ vertexColors: !!mesh.geometry.attributes.color, roughness: 0.6,
+                                                     metalness: 0 });
+    if (!mesh.geometry.attributes.color) mesh.material.color = srgb(this.model.look.skin_srgb);
     mesh.visible = false;
     this.scene.add(mesh);
     this.skinned[side] = { mesh, bones, fromNeutral };
@@ -242,12 +295,14 @@ export class HandView {
     this.requestRender();
   }
 
-  /// A preset direction (signer, palm, side, top); with `landmarks`, framed
-  /// on them (frame).
+  /// A preset direction (VIEW_DIRECTIONS); with `landmarks`, framed on them
+  /// (frame). A left hand's presets are the mirror images of a right's.
   setView(name, landmarks) {
     const d = 400, t = this.controls.target;
-    const dirs = { signer: [1, 0.35, 0.25], palm: [1, 0, 0], side: [0, 1, 0.05], top: [0.05, 0, 1] };
-    const v = new THREE.Vector3(...(dirs[name] || dirs.signer)).normalize().multiplyScalar(d);
+    const dir = [...(VIEW_DIRECTIONS[name] || VIEW_DIRECTIONS.viewer)];
+    if (this.left) dir[1] = -dir[1];
+    this.viewName = name;
+    const v = new THREE.Vector3(...dir).normalize().multiplyScalar(d);
     this.camera.up.set(...(name === 'top' ? [-1, 0, 0] : [0, 0, 1]));
     this.camera.position.copy(t).add(v);
     this.camera.lookAt(t);
@@ -269,6 +324,10 @@ export class HandView {
     this.pending = true;
     requestAnimationFrame(() => {
       this.pending = false;
+      // The ambient's sky is the view's up (camera space y), as in the native
+      // shader: with the lights, it turns with the camera.
+      this.camera.updateMatrixWorld();
+      this.ambient.position.setFromMatrixColumn(this.camera.matrixWorld, 1);
       this.renderer.render(this.scene, this.camera);
       ++this.frames;
       for (const f of this.frameListeners) f(this.renderer);

@@ -12,6 +12,7 @@
 
 #include "handshape/core/assert.h"
 #include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/mesh/hand_mesh.h"
 
 #include <algorithm>
 #include <cmath>
@@ -167,14 +168,6 @@ void addNodes(Builder& b, const HandPose& pose) {
   b.model.nodes.push_back(forearm);
 }
 
-SkinnedMesh mirroredMesh(const SkinnedMesh& mesh) {
-  SkinnedMesh out = mesh;
-  for (Eigen::Vector3f& p : out.positions) p.y() = -p.y();
-  for (Eigen::Vector3f& n : out.normals) n.y() = -n.y();
-  for (auto& t : out.triangles) std::swap(t[1], t[2]);
-  return out;
-}
-
 // Adds the mesh, the skin and the mesh node (at the scene root).
 void addSkinnedMesh(Builder& b, const SkinnedMesh& mesh, const HandPose& bind,
                     const GltfSettings& settings) {
@@ -245,10 +238,28 @@ void addSkinnedMesh(Builder& b, const SkinnedMesh& mesh, const HandPose& bind,
            : b.accessor(idx16, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR,
                         index_count, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
 
+  // Nails as vertex colours (glTF multiplies COLOR_0 into the base colour):
+  // every viewer shows them, no extension or texture needed.
+  const bool nails = !mesh.nail.empty();
+  if (nails) {
+    std::vector<float> colors(3 * n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const double s = static_cast<double>(look::nailShare(mesh.nail[v]));
+      for (std::size_t c = 0; c < 3; ++c)
+        colors[3 * v + c] =
+            static_cast<float>((1 - s) * settings.skin_color[c] + s * settings.nail_color[c]);
+    }
+    prim.attributes["COLOR_0"] = b.accessor(colors, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                            TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
+
   tinygltf::Material skin_material;
   skin_material.name = "skin";
-  skin_material.pbrMetallicRoughness.baseColorFactor = {
-      settings.skin_color[0], settings.skin_color[1], settings.skin_color[2], 1.0};
+  if (nails)
+    skin_material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+  else
+    skin_material.pbrMetallicRoughness.baseColorFactor = {
+        settings.skin_color[0], settings.skin_color[1], settings.skin_color[2], 1.0};
   skin_material.pbrMetallicRoughness.metallicFactor = 0.0;
   skin_material.pbrMetallicRoughness.roughnessFactor = 0.6;
   b.model.materials.push_back(skin_material);
@@ -308,6 +319,8 @@ Status checkSettings(const GltfSettings& settings) {
     return Error{"fps: must be a positive number"};
   for (double c : settings.skin_color)
     if (!(c >= 0 && c <= 1)) return Error{"skin colour: components must be in [0, 1]"};
+  for (double c : settings.nail_color)
+    if (!(c >= 0 && c <= 1)) return Error{"nail colour: components must be in [0, 1]"};
   return Ok{};
 }
 
@@ -319,7 +332,7 @@ HandPose neutralPose(const HandModel& model, Side side) {
 
 Result<SkinnedMesh> preparedMesh(const SkinnedMesh& mesh, Side side, const GltfSettings& settings) {
   if (Status s = validateSkinnedMesh(mesh); !s) return Error{s.error()};
-  return settings.mesh_side == side ? mesh : mirroredMesh(mesh);
+  return settings.mesh_side == side ? mesh : mirrored(mesh);
 }
 
 }  // namespace
@@ -334,8 +347,13 @@ Status validateSkinnedMesh(const SkinnedMesh& mesh) {
                  std::to_string(mesh.joints.size()) + " joint sets and " +
                  std::to_string(mesh.weights.size()) + " weight sets"};
   if (n > std::numeric_limits<std::uint32_t>::max()) return Error{"mesh: too many vertices"};
+  if (!mesh.nail.empty() && mesh.nail.size() != n)
+    return Error{"mesh: " + std::to_string(n) + " positions but " +
+                 std::to_string(mesh.nail.size()) + " nail values"};
   for (std::size_t v = 0; v < n; ++v) {
     const std::string where = "mesh vertex " + std::to_string(v);
+    if (!mesh.nail.empty() && !(mesh.nail[v] >= 0 && mesh.nail[v] <= 1))
+      return Error{where + ": nail coverage is not in [0, 1]"};
     if (!mesh.positions[v].allFinite()) return Error{where + ": position is not finite"};
     if (!mesh.normals[v].allFinite() || mesh.normals[v].norm() < 1e-6f)
       return Error{where + ": normal is zero or not finite"};

@@ -201,7 +201,7 @@ Result<HandMesh> buildHandMesh(const HandModel& model, const HandMeshSettings& s
   mesh.normals.resize(vertex_count);
   mesh.joints.resize(vertex_count);
   mesh.weights.resize(vertex_count);
-  out.nail.resize(vertex_count);
+  mesh.nail.resize(vertex_count);
   std::vector<Vec3> sculpt_positions(vertex_count);
   for (std::size_t i = 0; i < soup.positions.size(); ++i)
     if (remap[i] != ~0u) sculpt_positions[remap[i]] = soup.positions[i];
@@ -217,12 +217,12 @@ Result<HandMesh> buildHandMesh(const HandModel& model, const HandMeshSettings& s
     p -= field.value(p) * n;
     mesh.positions[i] = p.cast<float>();
     mesh.normals[i] = field.normal(p).cast<float>();
-    out.nail[i] = static_cast<float>(field.nail(p));
+    mesh.nail[i] = static_cast<float>(field.nail(p));
     packWeights(surfaceWeights(field, p), mesh.joints[i], mesh.weights[i]);
   }
 
   // From the sculpt pose to the bind pose (the neutral handshape).
-  sortVerticesForSkinning(mesh, &out.nail);
+  sortVerticesForSkinning(mesh);
   const Skinner to_bind(mesh, sculpt);
   SkinnedVertices bound;
   to_bind.skin(bindPose(model, Side::Right), bound);
@@ -235,18 +235,24 @@ Result<HandMesh> buildHandMesh(const HandModel& model, const HandMeshSettings& s
 }
 
 HandMesh mirrored(const HandMesh& in) {
-  HandMesh out = in;
+  HandMesh out;
+  out.skin = mirrored(in.skin);
   out.side = in.side == Side::Right ? Side::Left : Side::Right;
-  for (auto& p : out.skin.positions) p.y() = -p.y();
-  for (auto& n : out.skin.normals) n.y() = -n.y();
-  for (auto& t : out.skin.triangles) std::swap(t[1], t[2]);
   return out;
 }
 
-void sortVerticesForSkinning(SkinnedMesh& mesh, std::vector<float>* extra) {
+SkinnedMesh mirrored(const SkinnedMesh& in) {
+  SkinnedMesh out = in;
+  for (auto& p : out.positions) p.y() = -p.y();
+  for (auto& n : out.normals) n.y() = -n.y();
+  for (auto& t : out.triangles) std::swap(t[1], t[2]);
+  return out;
+}
+
+void sortVerticesForSkinning(SkinnedMesh& mesh) {
   const std::size_t n = mesh.vertexCount();
-  HANDSHAPE_ASSERT(extra == nullptr || extra->size() == n,
-                   "extra attribute needs one value per vertex");
+  HANDSHAPE_ASSERT(mesh.nail.empty() || mesh.nail.size() == n,
+                   "nail coverage needs one value per vertex");
   auto key = [&](std::size_t i) {
     // Influences with a positive weight, by body; unused slots sort last.
     std::array<int, 4> k{99, 99, 99, 99};
@@ -270,7 +276,7 @@ void sortVerticesForSkinning(SkinnedMesh& mesh, std::vector<float>* extra) {
   permute(mesh.normals);
   permute(mesh.joints);
   permute(mesh.weights);
-  if (extra != nullptr) permute(*extra);
+  if (!mesh.nail.empty()) permute(mesh.nail);
   for (auto& t : mesh.triangles)
     for (auto& v : t) v = new_index[v];
 }

@@ -14,11 +14,13 @@
 #define EGL_EGLEXT_PROTOTYPES
 #define GL_GLEXT_PROTOTYPES
 #include "handshape/core/assert.h"
+#include "handshape/mesh/hand_look.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -55,6 +57,15 @@ in vec3 v_normal;
 in float v_nail;
 uniform vec3 u_skin;   // linear albedo
 uniform vec3 u_nail;
+// The look (mesh/hand_look.h): nail edges, highlights, the camera's rig.
+uniform vec2 u_nail_edges;
+uniform vec2 u_shininess;  // skin, nail
+uniform vec2 u_specular;   // skin, nail
+uniform vec3 u_light_dir[3];
+uniform vec3 u_light_color[3];
+uniform vec3 u_sky;
+uniform vec3 u_ground;
+uniform float u_ambient;
 out vec4 o_color;
 
 vec3 wrapDiffuse(vec3 n, vec3 l, vec3 wrap) {
@@ -70,30 +81,24 @@ void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(-v_position);
-  float nail = smoothstep(0.2, 0.8, v_nail);
+  float nail = smoothstep(u_nail_edges.x, u_nail_edges.y, v_nail);
   vec3 albedo = mix(u_skin, u_nail, nail);
+  // Wrapped diffuse, wider in red than in blue: light scattered under the
+  // skin, which the nail plate hardly has.
   vec3 wrap = mix(vec3(0.50, 0.28, 0.20), vec3(0.15), nail);
-  float shininess = mix(22.0, 90.0, nail);
-  float spec_strength = mix(0.10, 0.22, nail);
+  float shininess = mix(u_shininess.x, u_shininess.y, nail);
+  float spec_strength = mix(u_specular.x, u_specular.y, nail);
 
-  // Key : fill about 18 : 1, a weak ambient: the shading shows the hand's
-  // form (creases between curled fingers, the palm's hollow) rather than a
-  // flat, bright silhouette (docs/rendering.md, "Renderer").
-  vec3 lights[3] = vec3[3](normalize(vec3(-0.55, 0.60, 0.60)), normalize(vec3(0.75, 0.05, 0.45)),
-                           normalize(vec3(0.15, 0.55, -0.80)));
-  vec3 colors[3] = vec3[3](vec3(1.00, 0.95, 0.88) * 2.53, vec3(0.70, 0.80, 1.00) * 0.1375,
-                           vec3(1.00, 0.98, 0.95) * 0.54);
   vec3 color = vec3(0.0);
   float fresnel = 0.028 + 0.972 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
   for (int i = 0; i < 3; ++i) {
-    vec3 l = lights[i];
+    vec3 l = normalize(u_light_dir[i]);
     vec3 h = normalize(l + v);
-    color += colors[i] * albedo * wrapDiffuse(n, l, wrap);
+    color += u_light_color[i] * albedo * wrapDiffuse(n, l, wrap);
     float s = pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
-    color += colors[i] * s * spec_strength * (0.25 + 0.75 * fresnel);
+    color += u_light_color[i] * s * spec_strength * (0.25 + 0.75 * fresnel);
   }
-  vec3 sky = vec3(0.36, 0.38, 0.44), ground = vec3(0.20, 0.16, 0.13);
-  color += albedo * mix(ground, sky, 0.5 + 0.5 * n.y) * 0.405;
+  color += albedo * mix(u_ground, u_sky, 0.5 + 0.5 * n.y) * u_ambient;
   o_color = vec4(pow(tonemap(color), vec3(1.0 / 2.2)), 1.0);
 }
 )";
@@ -114,10 +119,6 @@ uniform vec3 u_bottom;
 out vec4 o_color;
 void main() { o_color = vec4(mix(u_bottom, u_top, clamp(v_t, 0.0, 1.0)), 1.0); }
 )";
-
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
 
 std::string eglErrorText(const char* what) {
   return std::string(what) + " failed (EGL error 0x" + [] {
@@ -308,11 +309,14 @@ std::string Renderer::description() const {
 void Renderer::setMesh(const HandMesh& mesh) {
   Impl& m = *impl_;
   m.vertex_count = mesh.skin.vertexCount();
-  HANDSHAPE_ASSERT(mesh.nail.size() == m.vertex_count, "nail attribute needs one value per vertex");
+  // A mesh without nail coverage is all skin.
+  std::vector<float> nail = mesh.skin.nail;
+  if (nail.empty()) nail.assign(m.vertex_count, 0.0f);
+  HANDSHAPE_ASSERT(nail.size() == m.vertex_count, "nail coverage needs one value per vertex");
   glBindVertexArray(m.vao);
   glBindBuffer(GL_ARRAY_BUFFER, m.streams[6]);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
-               mesh.nail.data(), GL_STATIC_DRAW);
+               nail.data(), GL_STATIC_DRAW);
   for (std::size_t a = 0; a < 6; ++a) {
     glBindBuffer(GL_ARRAY_BUFFER, m.streams[a]);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)), nullptr,
@@ -370,11 +374,29 @@ Result<Image> Renderer::draw(const SkinnedVertices& vertices, const Camera& came
   glUniformMatrix4fv(glGetUniformLocation(m.program, "u_projection"), 1, GL_FALSE,
                      projection.data());
   auto linear = [](const Eigen::Vector3f& c) {
-    return Eigen::Vector3f(srgbToLinear(c.x()), srgbToLinear(c.y()), srgbToLinear(c.z()));
+    return Eigen::Vector3f(look::srgbToLinear(c.x()), look::srgbToLinear(c.y()),
+                           look::srgbToLinear(c.z()));
   };
   const Eigen::Vector3f skin = linear(style.skin), nail = linear(style.nail);
   glUniform3fv(glGetUniformLocation(m.program, "u_skin"), 1, skin.data());
   glUniform3fv(glGetUniformLocation(m.program, "u_nail"), 1, nail.data());
+  glUniform2f(glGetUniformLocation(m.program, "u_nail_edges"), look::kNailEdgeLow,
+              look::kNailEdgeHigh);
+  glUniform2f(glGetUniformLocation(m.program, "u_shininess"), look::kSkinShininess,
+              look::kNailShininess);
+  glUniform2f(glGetUniformLocation(m.program, "u_specular"), look::kSkinSpecular,
+              look::kNailSpecular);
+  std::array<float, 9> light_dirs{}, light_colors{};
+  for (std::size_t i = 0; i < look::kLights.size(); ++i)
+    for (std::size_t c = 0; c < 3; ++c) {
+      light_dirs[3 * i + c] = look::kLights[i].toward_light[c];
+      light_colors[3 * i + c] = look::kLights[i].radiance[c];
+    }
+  glUniform3fv(glGetUniformLocation(m.program, "u_light_dir"), 3, light_dirs.data());
+  glUniform3fv(glGetUniformLocation(m.program, "u_light_color"), 3, light_colors.data());
+  glUniform3fv(glGetUniformLocation(m.program, "u_sky"), 1, look::kAmbientSky.data());
+  glUniform3fv(glGetUniformLocation(m.program, "u_ground"), 1, look::kAmbientGround.data());
+  glUniform1f(glGetUniformLocation(m.program, "u_ambient"), look::kAmbientStrength);
   glBindVertexArray(m.vao);
   glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);

@@ -8,7 +8,7 @@ if(HANDSHAPE_NODE AND TARGET handshape_wasm AND EXISTS ${PROJECT_SOURCE_DIR}/nod
            COMMAND ${HANDSHAPE_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/studio.test.mjs)
   set_tests_properties(browser_studio PROPERTIES
     ENVIRONMENT "HANDSHAPE_CLI=$<TARGET_FILE:handshape_cli>"
-    LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
+    LABELS browser TIMEOUT 600 RUN_SERIAL TRUE)
   add_test(NAME browser_accounts
            COMMAND ${HANDSHAPE_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/accounts.test.mjs)
   set_tests_properties(browser_accounts PROPERTIES

@@ -1,7 +1,8 @@
 // The studio's screenshots in docs/studio.md ("What it looks like"), taken in
 // headless Chromium at 1400x900 from the built binary, one per state a
-// signer meets: the start, a control's explanation, a library search, Compare
-// and a spelled word paused on a letter. Not a test (the browser tests check
+// signer meets: the start, a control's explanation, a library search, the
+// hand from the signer's own view, Compare, a spelled word paused on a
+// letter, and a saved sign with its history. Not a test (the browser tests check
 // these states); run it after changing the page:
 //   node tests/browser/screenshots.mjs build/release/apps/handshape/handshape [DIR]
 // DIR defaults to docs/images. JPEG at quality 80: a page is ~100 KB.
@@ -30,7 +31,12 @@ try {
   await save(page, 'explain');
   await page.fill('#library-search', 'v');
   await save(page, 'search');
+  await page.click('[data-library="v"]');
+  await page.click('[data-view=own]');
+  await save(page, 'own-view');
+  await page.click('[data-view=viewer]');
   await page.fill('#library-search', '');
+  await page.click('#reset');
   await page.selectOption('#compare-with', 'a');
   await save(page, 'compare');
   await page.click('#compare-stop');
@@ -42,6 +48,16 @@ try {
   const fps = await page.evaluate(() => window.studioNow.spelling.fps);
   await page.locator('#spell-scrub').fill(String(Math.round(((s.hold_start + s.hold_end) / 2) * fps)));
   await save(page, 'spell');
+  await page.click('#spell-edit');
+  await page.fill('#gloss', 'EXAMPLE');
+  await page.fill('#notes', 'E, taken from the spelled word');
+  await page.click('#save');
+  await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Saved'));
+  await page.fill('#num-thumb-ip', '40');  // a second revision: the thumb's tip bent further
+  await page.press('#num-thumb-ip', 'Enter');
+  await page.click('#save');
+  await page.waitForFunction(() => document.getElementById('status').textContent.includes('revision 2'));
+  await save(page, 'history');
 } finally {
   await browser.close();
   await studio.stop();

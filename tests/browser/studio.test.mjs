@@ -361,9 +361,13 @@ describe('handshape studio in the browser', () => {
       const g = new OffscreenCanvas(c.width, c.height).getContext('2d');
       g.drawImage(c, 0, 0);
       const d = g.getImageData(0, 0, c.width, c.height).data;
+      // The backdrop is a vertical gradient: compare each pixel with its
+      // row's first, which the framed hand never reaches.
       let hand = 0, ys = 0;
-      for (let i = 0; i < d.length; i += 4)
-        if (Math.abs(d[i] - 0xf2) + Math.abs(d[i + 1] - 0xf1) + Math.abs(d[i + 2] - 0xee) > 30) { ++hand; ys += Math.floor(i / 4 / c.width); }
+      for (let i = 0; i < d.length; i += 4) {
+        const row = Math.floor(i / 4 / c.width), b = 4 * row * c.width;
+        if (Math.abs(d[i] - d[b]) + Math.abs(d[i + 1] - d[b + 1]) + Math.abs(d[i + 2] - d[b + 2]) > 30) { ++hand; ys += row; }
+      }
       return { fraction: hand / (d.length / 4), centreY: ys / hand / c.height };
     });
     await page.fill('#library-search', 's');
@@ -381,6 +385,93 @@ describe('handshape studio in the browser', () => {
     const before = await target();
     await typeControl(page, 'index.bend', 60);
     assert.deepEqual(await target(), before);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test("the hand has the native renders' look: their backdrop, skin and nails, shown from the back", async () => {
+    const page = await openStudio(browser.context, studio.url);
+    await page.fill('#library-search', '5');
+    await page.click('[data-library="5"]');
+    const look = await page.evaluate(async () => (await window.studio).model.look);
+    // The backdrop: the look's gradient, top row to bottom row.
+    const corners = await page.evaluate(async () => {
+      await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+      const c = document.querySelector('#canvas-holder canvas');
+      const g = new OffscreenCanvas(c.width, c.height).getContext('2d');
+      g.drawImage(c, 0, 0);
+      return [Array.from(g.getImageData(0, 0, 1, 1).data), Array.from(g.getImageData(0, c.height - 1, 1, 1).data)];
+    });
+    const near = (px, srgb) => px.slice(0, 3).every((v, i) => Math.abs(v - 255 * srgb[i]) <= 4);
+    assert.ok(near(corners[0], look.background_top_srgb), `top ${corners[0]}`);
+    assert.ok(near(corners[1], look.background_bottom_srgb), `bottom ${corners[1]}`);
+    // The skinned hand carries the file's nail colours (COLOR_0).
+    const nailVertices = await page.evaluate(async () => {
+      const v = (await window.studio).view;
+      const m = v.skinned.right.mesh;
+      if (!m.material.vertexColors || !m.geometry.attributes.color) return 0;
+      const c = m.geometry.attributes.color, skin = c.getX(0);
+      let n = 0;
+      for (let i = 0; i < c.count; ++i) if (Math.abs(c.getX(i) - skin) > 0.05 && c.getZ(i) > c.getZ(0) + 0.05) ++n;
+      return n;
+    });
+    assert.ok(nailVertices > 100, `${nailVertices} nail-coloured vertices`);
+    // The nails show from the back of the hand (My view), hardly from the
+    // palm (Viewer's view): the picture with the nails painted over in skin
+    // differs from the real one behind the hand, and much less in front.
+    const paintNails = skinOnly => page.evaluate(async skinOnly => {
+      const v = (await window.studio).view;
+      const c = v.skinned.right.mesh.geometry.attributes.color;
+      v.savedColors ??= c.array.slice();
+      for (let i = 0; i < c.count; ++i)
+        c.setXYZ(i, ...(skinOnly ? [v.savedColors[0], v.savedColors[1], v.savedColors[2]]
+                                  : [v.savedColors[3 * i], v.savedColors[3 * i + 1], v.savedColors[3 * i + 2]]));
+      c.needsUpdate = true;
+      v.requestRender();
+    }, skinOnly);
+    const nailShare = async view => {
+      await page.click(`[data-view=${view}]`);
+      await paintNails(false);
+      const withNails = await shot(page);
+      await paintNails(true);
+      const without = await shot(page);
+      await paintNails(false);
+      return differingFraction(page, withNails, without);
+    };
+    const back = await nailShare('own'), front = await nailShare('viewer');
+    console.log(`nails: ${back} of the picture from the back, ${front} from the front`);
+    assert.ok(back > 0.002, `nails cover ${back} of the picture from the back`);
+    assert.ok(front < back / 3, `from the front ${front}, from the back ${back}`);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test("My view sees the hand from behind as the signer does; the viewer's view from in front, mirrored", async () => {
+    const page = await openStudio(browser.context, studio.url);
+    await page.fill('#library-search', '5');
+    await page.click('[data-library="5"]');
+    // Where the thumb tip and the little fingertip fall on the screen, and
+    // whether the camera is behind the palm (on the back's side).
+    const seen = view => page.evaluate(async view => {
+      const s = await window.studio;
+      document.querySelector(`[data-view=${view}]`).click();
+      const cam = s.view.camera;
+      cam.updateMatrixWorld();
+      const lm = s.model.pose(s.values, s.left).landmarks;
+      const V = cam.position.constructor;
+      const x = i => new V(lm[3 * i], lm[3 * i + 1], lm[3 * i + 2]).project(cam).x;
+      return { thumbX: x(4), pinkyX: x(20), behindPalm: cam.position.x < 0 };
+    }, view);
+    for (const hand of ['right', 'left']) {
+      await page.check(`input[name=hand][value=${hand}]`);
+      const own = await seen('own'), viewer = await seen('viewer');
+      assert.ok(own.behindPalm && !viewer.behindPalm, hand);
+      // A right hand's thumb is on the viewer's right and on the signer's
+      // own left (toward the body); a left hand's the other way round.
+      const right = hand === 'right';
+      assert.equal(viewer.thumbX > viewer.pinkyX, right, `${hand} hand, viewer's view`);
+      assert.equal(own.thumbX < own.pinkyX, right, `${hand} hand, my view`);
+    }
     assert.deepEqual(page.errors, []);
     await page.close();
   });

@@ -22,12 +22,20 @@
 #include "handshape/formats/axes.h"
 #include "handshape/formats/handshape_json.h"
 #include "handshape/formats/handshape_sequence.h"
+#include "handshape/mesh/hand_look.h"
 #include "handshape/mesh/skinned_mesh.h"
 #include "handshape/model/hand_model.h"
 
+#include <array>
 #include <string>
 
 namespace handshape {
+
+/// An sRGB colour of mesh/hand_look.h in linear RGB, as glTF's colours are.
+inline std::array<double, 3> linearColor(const look::Rgb& srgb) {
+  auto channel = [&](std::size_t c) { return static_cast<double>(look::srgbToLinear(srgb[c])); };
+  return {channel(0), channel(1), channel(2)};
+}
 
 /// Settings of the glTF writer.
 struct GltfSettings {
@@ -42,8 +50,13 @@ struct GltfSettings {
   Side mesh_side = Side::Right;
   /// Animation name; empty = the sequence's name, or "handshape_sequence".
   std::string animation_name{};
-  /// Base colour of the skin material, linear RGB in [0, 1].
-  std::array<double, 3> skin_color{0.80, 0.57, 0.47};
+  /// Colours of the skin and of the nails, linear RGB in [0, 1]. Default:
+  /// the look every picture of the hand shares (mesh/hand_look.h). A mesh
+  /// with nail coverage is written with per-vertex colours (COLOR_0, the two
+  /// blended by look::nailShare) under a white base colour, so that any glTF
+  /// viewer shows the nails; a mesh without has the skin as base colour.
+  std::array<double, 3> skin_color = linearColor(look::kSkinSrgb);
+  std::array<double, 3> nail_color = linearColor(look::kNailSrgb);
 };
 
 /// A glTF file's bytes (GLB or JSON text).

@@ -45,13 +45,10 @@ struct HandMeshSettings {
   [[nodiscard]] bool isValid(std::string* why) const;
 };
 
-/// The built hand: the shared SkinnedMesh plus what a renderer needs beyond
-/// it.
+/// The built hand: the shared SkinnedMesh (with its nail coverage) and the
+/// side it is bound for.
 struct HandMesh {
   SkinnedMesh skin;
-  /// Per vertex, 0..1: how much of the vertex lies on a nail plate (1 on the
-  /// nail, 0 on skin, smooth in between), for the material.
-  std::vector<float> nail;
   Side side = Side::Right;
 };
 
@@ -66,12 +63,14 @@ Result<HandMesh> buildHandMesh(const HandModel& model, const HandMeshSettings& s
 /// mirrored, triangle winding reversed so they stay counter-clockwise from
 /// outside). Weights are unchanged. Mirroring twice gives the input back.
 HandMesh mirrored(const HandMesh& mesh);
+/// The same for a bare SkinnedMesh (the glTF writer's other-side export).
+SkinnedMesh mirrored(const SkinnedMesh& mesh);
 
 /// Reorders vertices (and renumbers triangles) so that vertices with the same
 /// set of influencing bodies are contiguous. The skinner processes each such
 /// run with its bodies' transforms loaded once, so this is what makes skinning
-/// fast; meshes from elsewhere work unsorted, only slower. `extra` per-vertex
-/// attributes, if given, are permuted alongside.
-void sortVerticesForSkinning(SkinnedMesh& mesh, std::vector<float>* extra = nullptr);
+/// fast; meshes from elsewhere work unsorted, only slower. The nail coverage,
+/// if any, is permuted alongside.
+void sortVerticesForSkinning(SkinnedMesh& mesh);
 
 }  // namespace handshape

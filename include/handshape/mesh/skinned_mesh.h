@@ -24,6 +24,10 @@ struct SkinnedMesh {
   std::vector<std::array<std::uint8_t, 4>> joints;
   /// Skin weights matching `joints`; non-negative, summing to 1.
   std::vector<std::array<float, 4>> weights;
+  /// Optional, per vertex 0..1: how much of the vertex lies on a nail plate
+  /// (1 on the nail, 0 on skin, smooth in between), for the material
+  /// (mesh/hand_look.h). Empty: all skin.
+  std::vector<float> nail;
 
   std::size_t vertexCount() const { return positions.size(); }
 };

@@ -8,6 +8,7 @@
 // render many images with it.
 
 #include "handshape/core/result.h"
+#include "handshape/mesh/hand_look.h"
 #include "handshape/mesh/hand_mesh.h"
 #include "handshape/render/camera.h"
 #include "handshape/render/image.h"
@@ -19,16 +20,19 @@
 namespace handshape {
 
 /// How the hand looks. Colours are sRGB, 0..1.
+/// Defaults: the look every picture of the hand shares (mesh/hand_look.h).
 struct RenderStyle {
-  Eigen::Vector3f skin{0.80f, 0.58f, 0.47f};
-  Eigen::Vector3f nail{0.88f, 0.66f, 0.62f};
+  Eigen::Vector3f skin = color(look::kSkinSrgb);
+  Eigen::Vector3f nail = color(look::kNailSrgb);
   /// A dark neutral grey gradient, as a studio backdrop: light skin stands
   /// out against it (MediaPipe detects 52 of the library's 71 handshapes on
   /// it against 43 on the former pale blue-grey, docs/mediapipe-check.md).
-  Eigen::Vector3f background_top{0.22f, 0.22f, 0.23f};
-  Eigen::Vector3f background_bottom{0.16f, 0.16f, 0.17f};
+  Eigen::Vector3f background_top = color(look::kBackgroundTopSrgb);
+  Eigen::Vector3f background_bottom = color(look::kBackgroundBottomSrgb);
   /// Multisampling (1 = off). 4 is smooth at 512 px.
   int samples = 4;
+
+  static Eigen::Vector3f color(const look::Rgb& c) { return {c[0], c[1], c[2]}; }
 };
 
 class Renderer {

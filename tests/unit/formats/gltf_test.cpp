@@ -275,6 +275,71 @@ TEST(Gltf, LeftHandMeshIsMirroredWithOutwardWinding) {
   }
 }
 
+// Nails reach every glTF viewer as vertex colours: the skin colour where a
+// vertex has no nail, the nail colour where it is all nail, blended by the
+// look's nailShare between, under a white base colour; the left hand keeps
+// them. A mesh without nail coverage keeps the skin as its base colour.
+TEST(Gltf, NailsAreVertexColoursOverAWhiteBase) {
+  const HandModel& model = HandModel::standard();
+  SkinnedMesh mesh = boneBoxMesh(model);
+  const std::size_t n = mesh.vertexCount();
+  mesh.nail.resize(n);
+  for (std::size_t v = 0; v < n; ++v) mesh.nail[v] = static_cast<float>(v % 11) / 10.0f;
+  const GltfSettings settings;
+  for (Side side : {Side::Right, Side::Left}) {
+    Handshape h;
+    h.side = side;
+    Result<GltfFile> file = gltfFromHandshape(model, h, &mesh, settings);
+    ASSERT_TRUE(file.ok()) << file.error();
+    const tinygltf::Model m = load(file.value(), true);
+    const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+    ASSERT_TRUE(p.attributes.count("COLOR_0"));
+    EXPECT_THAT(m.materials[0].pbrMetallicRoughness.baseColorFactor,
+                ::testing::ElementsAre(1.0, 1.0, 1.0, 1.0));
+    const std::vector<float> colors = read<float>(m, p.attributes.at("COLOR_0"), 3);
+    ASSERT_EQ(colors.size(), 3 * n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const double s = static_cast<double>(look::nailShare(mesh.nail[v]));
+      for (std::size_t c = 0; c < 3; ++c)
+        EXPECT_NEAR(static_cast<double>(colors[3 * v + c]),
+                    (1 - s) * settings.skin_color[c] + s * settings.nail_color[c], 1e-6);
+    }
+  }
+  // Where the nail is whole the colour is the nail's; bare skin, the skin's.
+  EXPECT_EQ(look::nailShare(0.0f), 0.0f);
+  EXPECT_EQ(look::nailShare(1.0f), 1.0f);
+
+  mesh.nail.clear();
+  const tinygltf::Model plain = load(gltfFromHandshape(model, Handshape{}, &mesh).value(), true);
+  EXPECT_FALSE(plain.meshes[0].primitives[0].attributes.count("COLOR_0"));
+  EXPECT_NEAR(plain.materials[0].pbrMetallicRoughness.baseColorFactor[0], settings.skin_color[0],
+              1e-12);
+}
+
+TEST(Gltf, ANailValueOutsideZeroToOneIsRefusedNamingTheVertex) {
+  const HandModel& model = HandModel::standard();
+  SkinnedMesh mesh = boneBoxMesh(model);
+  mesh.nail.assign(mesh.vertexCount(), 0.0f);
+  mesh.nail[7] = 1.5f;
+  Result<GltfFile> file = gltfFromHandshape(model, Handshape{}, &mesh);
+  ASSERT_FALSE(file.ok());
+  EXPECT_THAT(file.error(), HasSubstr("mesh vertex 7: nail coverage"));
+  mesh.nail.resize(3);
+  EXPECT_THAT(gltfFromHandshape(model, Handshape{}, &mesh).error(), HasSubstr("nail values"));
+}
+
+// The exported skin is the look's, the same as the native renders'.
+TEST(Gltf, TheDefaultColoursAreTheLooksInLinearRgb) {
+  const GltfSettings settings;
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_NEAR(settings.skin_color[c], static_cast<double>(look::srgbToLinear(look::kSkinSrgb[c])),
+                1e-12);
+    EXPECT_NEAR(settings.nail_color[c], static_cast<double>(look::srgbToLinear(look::kNailSrgb[c])),
+                1e-12);
+  }
+  EXPECT_NEAR(look::srgbToLinear(0.5f), 0.2140f, 1e-4);  // IEC 61966-2-1
+}
+
 HandshapeSequence sequence(Interpolation interpolation) {
   HandshapeSequence seq;
   seq.name = "wave";

@@ -143,7 +143,7 @@ TEST(HandMesh, NailsSitOnTheBackOfEachDistalPhalanx) {
     const Transform& frame = bind.bodies[index(distal)];
     int on_nail = 0;
     for (std::size_t i = 0; i < mesh.skin.vertexCount(); ++i) {
-      if (mesh.nail[i] < 0.9f || weightOf(mesh.skin, i, distal) < 0.99f) continue;
+      if (mesh.skin.nail[i] < 0.9f || weightOf(mesh.skin, i, distal) < 0.99f) continue;
       ++on_nail;
       // The nail side of every digit is its local -x (hand_field.cpp).
       const Vec3 n = frame.rotation.transpose() * mesh.skin.normals[i].cast<double>();
@@ -171,6 +171,9 @@ TEST(HandMesh, LeftIsTheMirrorImageOfRight) {
   const HandPose bind = bindPose(HandModel::standard(), Side::Left);
   EXPECT_GT(windingNumber(left.skin, bind.landmarks[index(Landmark::IndexPip)]), 0.5);
   EXPECT_EQ(mirrored(left).skin.positions, right.skin.positions);
+  // The nails go with the vertices (the left hand's nails are the right's).
+  ASSERT_EQ(right.skin.nail.size(), right.skin.vertexCount());
+  EXPECT_EQ(left.skin.nail, right.skin.nail);
 }
 
 TEST(HandMesh, FollowsTheHandSize) {
