@@ -337,7 +337,7 @@ TEST(Gltf, TheDefaultColoursAreTheLooksInLinearRgb) {
     EXPECT_NEAR(settings.nail_color[c], static_cast<double>(look::srgbToLinear(look::kNailSrgb[c])),
                 1e-12);
   }
-  EXPECT_NEAR(look::srgbToLinear(0.5f), 0.2140f, 1e-4);  // IEC 61966-2-1
+  EXPECT_NEAR(static_cast<double>(look::srgbToLinear(0.5f)), 0.2140, 1e-4);  // IEC 61966-2-1
 }
 
 HandshapeSequence sequence(Interpolation interpolation) {
