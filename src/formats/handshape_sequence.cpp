@@ -75,9 +75,10 @@ Result<SequenceKey> readKey(const json& v, std::size_t i, Side side,
     Result<Handshape> resolved = resolver(key.reference);
     if (!resolved)
       return Error{where + ".handshape: \"" + key.reference + "\": " + resolved.error()};
-    key.handshape = resolved.value();
-    // A library handshape is a shape for either hand; the sequence says which.
-    key.handshape.side = side;
+    // A library handshape is a shape for either hand; the sequence says
+    // which, and a left hand takes the mirror of its orientation (H's
+    // fingers point the other way), as --hand does (handshapeForSide).
+    key.handshape = handshapeForSide(resolved.value(), side);
     return key;
   }
   if (!shape->is_object())

@@ -20,6 +20,10 @@ Result<Handshape> testLibrary(std::string_view name) {
   Handshape h;
   h.name = std::string(name);
   if (name == "flat") return h;
+  if (name == "sideways") {  // an oriented entry, as the library's H (right hand)
+    h.orientation = makeOrientation(Vec3::UnitX(), Vec3::UnitZ()).value();
+    return h;
+  }
   if (name == "fist") {
     for (Finger f : kFingers) h.controls.finger(f).bend = 200;
     h.controls.thumb.bend = 60;
@@ -391,6 +395,24 @@ TEST(HandshapeForSide, MirrorsTheOrientationOnlyForTheOtherHand) {
   // Without an orientation (the citation form, symmetric) nothing to mirror.
   h.orientation.reset();
   EXPECT_FALSE(handshapeForSide(h, Side::Left).orientation.has_value());
+}
+
+// A left-hand sequence that names an oriented library entry holds it as a
+// left hand does: its orientation mirrored, as `--hand left` would give.
+TEST(HandshapeForSide, ALeftSequenceMirrorsTheOrientationOfANamedEntry) {
+  json j = {{"format", "handshape-sequence/1"},
+            {"hand", "left"},
+            {"keys", {{{"time", 0.0}, {"handshape", "sideways"}}}}};
+  Result<HandshapeSequence> left = handshapeSequenceFromJson(j, testLibrary);
+  ASSERT_TRUE(left.ok()) << left.error();
+  const Handshape right = testLibrary("sideways").value();
+  const Handshape& key = left.value().keys[0].handshape;
+  EXPECT_EQ(key.side, Side::Left);
+  ASSERT_TRUE(key.orientation.has_value());
+  EXPECT_EQ(*key.orientation, mirroredOrientation(*right.orientation));
+  j["hand"] = "right";
+  EXPECT_EQ(handshapeSequenceFromJson(j, testLibrary).value().keys[0].handshape.orientation,
+            right.orientation);
 }
 
 TEST(HandshapeForSide, ASequenceMirrorsEveryKeyAndItsSamples) {
