@@ -1,7 +1,7 @@
 // Per-frame landmark fit time (docs/performance.md, "Fitting").
 //
 // Synthetic frames: the named test handshapes, posed at random, with
-// Gaussian noise of σ = 5 mm per axis (the accuracy setting).
+// Gaussian noise of σ = 5 mm per axis (the accuracy setting of docs/fitting.md).
 // - BM_FitCold: each frame fitted from the closed-form start.
 // - BM_FitWarm: a 120-frame sequence (one handshape morphing into the next
 //   while the hand turns and moves, 25 fps-like steps), each frame fitted

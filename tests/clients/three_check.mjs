@@ -19,7 +19,7 @@ globalThis.ProgressEvent ??= class ProgressEvent extends Event {
   constructor(type, init = {}) { super(type); Object.assign(this, init); }
 };
 
-const kToleranceM = 1e-4;  // 0.1 mm, the issue's bound
+const kToleranceM = 1e-4;  // 0.1 mm, the real clients' bound (docs/file_formats.md, "glTF")
 const dir = process.argv[2];
 const expected = JSON.parse(fs.readFileSync(path.join(dir, 'expected.json'), 'utf8'));
 const threeVersion = JSON.parse(

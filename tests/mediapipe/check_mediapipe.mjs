@@ -10,7 +10,7 @@
 //
 // Error of a landmark: image distance between MediaPipe's and the model's
 // point, divided by the model's wrist-to-middle-MCP distance in the image.
-// Goals (the issue's): every open handshape detected, at least 90% of all
+// Goals (docs/mediapipe-check.md): every open handshape detected, at least 90% of all
 // handshapes detected, a median error <= 0.15. The report says which goals
 // are met. The test fails (exit 1) below the floors that the renders reach
 // today, so that a regression shows: every open handshape detected except

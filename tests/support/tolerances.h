@@ -7,7 +7,7 @@ namespace handshape::testing {
 /// multiplications and conversions: a few ulps of 100.
 inline constexpr double kAngleExactDeg = 1e-9;
 /// Positions computed along different but equivalent paths (a different
-/// rotation composition, another library's FK): the 1e-9 mm.
+/// rotation composition, another library's FK): 1e-9 mm (docs/crosscheck.md).
 inline constexpr double kPositionCrossCheckMm = 1e-9;
 /// Rotation-matrix entries computed along different but equivalent paths
 /// (another library's FK): a few ulps of 1 after a chain of products.

@@ -77,7 +77,7 @@ TEST(LibraryData, NoTwoEntriesAreCloserThanTheThresholdUnlessDeclared) {
 }
 
 TEST(LibraryData, TheMinimalPairsStayApart) {
-  // handshape-reference §1.2 and the issue: thumb-only differences among the
+  // docs/handshape-reference.md §1.2 and docs/handshapes.md: thumb-only differences among the
   // fists, K / V, U / R / V, O / C / flat O; F and 9 are one entry.
   const std::vector<std::vector<std::string>> groups = {{"a", "s", "t", "n", "m", "e"},
                                                         {"k", "v"},
