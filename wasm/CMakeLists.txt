@@ -28,7 +28,7 @@ set(model_sources
   model/hand_model.cpp
   controls/controls.cpp controls/orientation.cpp
   kinematics/forward_kinematics.cpp kinematics/landmarks_batch.cpp
-  formats/handshape_json.cpp formats/json_text.cpp formats/pose_json.cpp
+  formats/handshape_json.cpp formats/json_read.cpp formats/json_text.cpp formats/pose_json.cpp
   library/collision.cpp)  # the capsule radii the page draws (partRadii)
 list(TRANSFORM model_sources PREPEND ${HANDSHAPE_ROOT}/src/)
 
@@ -43,5 +43,5 @@ target_compile_options(handshape_model PRIVATE -O2 -Wno-unknown-warning-option
 target_link_options(handshape_model PRIVATE -O2
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createHandshapeModel -sENVIRONMENT=web,node
   -sALLOW_MEMORY_GROWTH=1 -sFILESYSTEM=0
-  "-sEXPORTED_FUNCTIONS=_malloc,_free,_hs_control_count,_hs_body_count,_hs_landmark_count,_hs_model_json,_hs_pose"
-  "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,HEAPF64")
+  "-sEXPORTED_FUNCTIONS=_malloc,_free,_hs_control_count,_hs_body_count,_hs_landmark_count,_hs_model_json,_hs_pose,_hs_orient,_hs_last_error,_hs_orientation_from_json,_hs_orientation_to_json,_hs_mirror_orientation"
+  "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8,HEAPF64")

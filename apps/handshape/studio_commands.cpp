@@ -46,7 +46,12 @@ StudioHooks libraryHooks() {
   }
   hooks.library_metric = landmarkMeanDistanceMm;
   // The Spell box: the CLI's `spell` (animation/fingerspelling.h), its
-  // sequence sampled at 60 frames/s; the page poses each frame itself.
+  // sequence sampled at 60 frames/s; the page poses each frame itself. Each
+  // frame has its 16 controls ("frames"), its orientation ("orientations":
+  // fingers, palm, wrist flexion, deviation, forearm rotation, as the page's
+  // hs_orient takes them; H, P, Q turn the hand, J twists the forearm) and
+  // the wrist's centre in the signer's space ("positions", mm: J and Z move
+  // it), as `render --sequence` samples them (docs/animation.md, "J and Z").
   hooks.spell = [&library](const SpellRequest& r) -> Result<nlohmann::json> {
     constexpr double kFps = 60;
     const HandModel& model = HandModel::standard();
@@ -63,16 +68,26 @@ StudioHooks libraryHooks() {
                          {"hold_start", l.hold_start},
                          {"hold_end", l.hold_end}});
     nlohmann::json frames = nlohmann::json::array();
+    nlohmann::json orientations = nlohmann::json::array();
+    nlohmann::json positions = nlohmann::json::array();
     for (double t : animationTimes(sequence, kFps)) {
       const HandshapeControls c = sampleControls(model, sequence, t);
       nlohmann::json row = nlohmann::json::array();
       for (int i = 0; i < kControlCount; ++i) row.push_back(get(c, static_cast<Control>(i)));
       frames.push_back(std::move(row));
+      const HandOrientation o = sampleOrientation(sequence, t);
+      orientations.push_back({o.fingers.x(), o.fingers.y(), o.fingers.z(), o.palm.x(), o.palm.y(),
+                              o.palm.z(), o.wrist.flexion, o.wrist.deviation,
+                              o.wrist.forearm_rotation});
+      const Vec3 p = samplePosition(sequence, t);
+      positions.push_back({p.x(), p.y(), p.z()});
     }
     return nlohmann::json{{"fps", kFps},
                           {"duration_s", sequence.keys.back().time},
                           {"letters", std::move(letters)},
-                          {"frames", std::move(frames)}};
+                          {"frames", std::move(frames)},
+                          {"orientations", std::move(orientations)},
+                          {"positions", std::move(positions)}};
   };
   hooks.collisions = [](const HandshapeControls& c) {
     const double tolerance = ContactSettings{}.touch_tolerance_mm;

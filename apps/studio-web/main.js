@@ -30,6 +30,45 @@ const DIGITS = [
 ];
 // The model's name of each control (docs/model.md), shown beside the words.
 const MODEL_NAMES = { spread: 'Spread', bend: 'Bend', hook: 'Hook', mcp: 'MCP', ip: 'IP' };
+// The wrist and forearm (docs/studio.md, "Wrist and forearm";
+// docs/conventions.md, "Orientation" and "Wrist and forearm"): where the
+// fingers point and the palm faces in the signer's space, and the wrist's
+// three angles, in the model's order (hs_orient). + directions as the model's.
+const WRIST_CONTROLS = [
+  ['flexion', 'Bend wrist', 'Flexion', 'Bends the hand at the wrist toward the palm (+, palm flexion) or back toward the back of the hand (−, extension). The hand keeps pointing where the pickers say; the forearm swings behind it. 80° forward to 70° back.'],
+  ['deviation', 'Tilt sideways', 'Deviation', 'Tilts the hand at the wrist toward the thumb (+, radial) or toward the little finger (−, ulnar), in the plane of the palm. 20° toward the thumb to 30° toward the little finger.'],
+  ['forearm_rotation', 'Turn forearm', 'Pronation', 'Turns the forearm about its own length: + turns the palm down (pronation), − turns it up (supination), 80° either way; the forearm shows the turn behind the hand.'],
+];
+// The named directions of the two pickers, in the signer's space (+X the
+// signer's left, +Y up, +Z forward), in the signer's words.
+const DIRECTIONS = [
+  ['up', 'up', [0, 1, 0]], ['down', 'down', [0, -1, 0]],
+  ['forward', 'forward, toward the watcher', [0, 0, 1]], ['back', 'back, toward you', [0, 0, -1]],
+  ['left', 'to your left', [1, 0, 0]], ['right', 'to your right', [-1, 0, 0]],
+];
+// The citation form (fingers up, palm forward, straight wrist): what a
+// handshape without an orientation means (HandOrientation::isCitation).
+const CITATION = [0, 1, 0, 0, 0, 1, 0, 0, 0];
+const isCitation = o => o.every((v, i) => v === CITATION[i]);
+// Directions closer than this to parallel (cos 30°) are not an orientation
+// (makeOrientation's bound).
+const PARALLEL_COS = Math.cos(30 * Math.PI / 180);
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+// `v` turned by the smallest rotation that takes unit `from` to unit `to`
+// (Rodrigues); opposite directions turn about `axis`. The pickers use it to
+// turn the other direction with the hand when a pick would make the two
+// parallel (fingers up → forward with the palm forward: the palm turns down).
+function turnWith(from, to, v, axis) {
+  const c = dot(from, to);
+  let k = [from[1] * to[2] - from[2] * to[1], from[2] * to[0] - from[0] * to[2], from[0] * to[1] - from[1] * to[0]];
+  let sn = Math.hypot(...k);
+  if (sn < 1e-9) {
+    if (c > 0) return v.slice();
+    k = axis; sn = 0;  // 180° about the axis
+  } else k = k.map(x => x / sn);
+  const kv = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]], kd = dot(k, v);
+  return v.map((x, i) => x * c + kv[i] * sn + k[i] * kd * (1 - c));
+}
 // Where a finger's Bend moves from the knuckle to the middle joint, degrees
 // (docs/model.md: MCP = clamp(bend, −15, 90), PIP = bend − 90).
 const BEND_PHASE = 90;
@@ -54,6 +93,8 @@ class Studio {
     this.startValues = this.values.slice();
     this.startName = 'the neutral hand';
     this.left = false;
+    this.orientation = CITATION.slice();  // 9 numbers, hs_orient's order
+    this.wrist = model.info.wrist;  // [{name, min, max, neutral}]
     this.undoStack = [];
     this.redoStack = [];
     this.openSign = null;  // {id, revision, gloss}
@@ -63,6 +104,7 @@ class Studio {
     this.lastPose = null;
     this.feedbackTimer = 0;
     this.buildControls();
+    this.buildWrist();
     this.bind();
     this.update();
   }
@@ -142,6 +184,119 @@ class Studio {
     }
   }
 
+  // The "Wrist & forearm" group (docs/studio.md): the two direction pickers
+  // and the wrist's three sliders, built like the digits' controls (label,
+  // model name, slider over the range, number field beyond it, explanation
+  // on hover and focus, one undo step per edit).
+  buildWrist() {
+    const fs = document.createElement('fieldset');
+    fs.className = 'digit wrist';
+    fs.id = 'wrist-controls';
+    fs.innerHTML = '<legend><span>Wrist &amp; forearm</span></legend>';
+    const picks = [
+      ['fingers', 'Fingers point', 'Where the fingers point, from you, the signer: up (as in B), down (as in P and Q), forward toward the person watching, back toward you, or to your left or right (H points them across the body).'],
+      ['palm', 'Palm faces', 'Where the palm faces: forward toward the person watching (as in B), back toward you, up, down, or to your left or right. A palm cannot face where the fingers point: picking that turns the other direction with the hand.'],
+    ];
+    for (const [key, label, explain] of picks) {
+      const row = document.createElement('div');
+      row.className = 'control pick';
+      row.dataset.control = `orientation.${key}`;
+      const id = `ori-${key}`, exp = `exp-ori-${key}`;
+      row.innerHTML = `<label for="${id}">${label} <span class="model-name">${key === 'fingers' ? 'Fingers' : 'Palm'}</span></label>` +
+        `<select id="${id}" aria-describedby="${exp}">` +
+        DIRECTIONS.map(([v, words]) => `<option value="${v}">${words}</option>`).join('') +
+        `<option value="other" disabled hidden>other</option></select>` +
+        `<div class="explain" id="${exp}" role="tooltip"><span>${explain}</span></div>`;
+      fs.appendChild(row);
+      const select = row.querySelector('select');
+      select.addEventListener('change', () => this.pickDirection(key, select.value));
+    }
+    this.wrist.forEach((w, i) => {
+      const [key, label, modelName, explain] = WRIST_CONTROLS[i];
+      const row = document.createElement('div');
+      row.className = 'control';
+      row.dataset.control = `wrist.${key}`;
+      const id = `ctl-wrist-${key}`, exp = `exp-wrist-${key}`;
+      row.innerHTML =
+        `<label for="${id}">${label} <span class="model-name">${modelName}</span></label>` +
+        `<div class="slider"><input type="range" id="${id}" min="${w.min}" max="${w.max}" step="0.5" ` +
+        `aria-label="Wrist ${label} (${modelName})" aria-describedby="${exp}"></div>` +
+        `<span><input type="number" step="0.5" id="num-wrist-${key}" aria-label="Wrist ${label}, degrees" aria-describedby="${exp}">°</span>` +
+        `<div class="explain" id="${exp}" role="tooltip">${wristPicture(key)}<span>${explain}</span></div>`;
+      fs.appendChild(row);
+      const range = row.querySelector('input[type=range]'), num = row.querySelector('input[type=number]');
+      const set = v => { const o = this.orientation.slice(); o[6 + i] = v; this.orientation = o; this.update(); };
+      range.addEventListener('pointerdown', () => this.beginEdit());
+      range.addEventListener('keydown', e => { if (!(e.ctrlKey || e.metaKey)) this.beginEdit(); });
+      range.addEventListener('input', () => set(Number(range.value)));
+      range.addEventListener('change', () => this.endEdit());
+      num.addEventListener('change', () => {
+        const v = Number(num.value);
+        if (num.value === '' || !Number.isFinite(v)) { this.syncWrist(); return; }
+        this.beginEdit();
+        set(v);
+        this.endEdit();
+      });
+    });
+    const straight = document.createElement('button');
+    straight.type = 'button';
+    straight.id = 'wrist-citation';
+    straight.textContent = 'Fingers up, palm forward';
+    straight.title = 'The citation orientation: fingers up, palm forward, the wrist straight (what a handshape without an orientation means)';
+    straight.onclick = () => this.applyOrientation(CITATION, 'Fingers up, palm forward, wrist straight');
+    fs.querySelector('legend').appendChild(straight);
+    $('controls').appendChild(fs);
+  }
+  // A picker's choice: that direction, the other one kept unless the two
+  // would be (nearly) parallel, then turned with the hand (turnWith).
+  pickDirection(key, value) {
+    const d = DIRECTIONS.find(x => x[0] === value);
+    if (!d) return;
+    const o = this.orientation, fingers = o.slice(0, 3), palm = o.slice(3, 6);
+    const norm = v => { const n = Math.hypot(...v); return v.map(x => x / n); };
+    let f = norm(fingers), p = norm(palm);
+    if (key === 'fingers') {
+      const next = d[2];
+      if (Math.abs(dot(next, p)) > PARALLEL_COS) p = turnWith(f, next, p, p);
+      f = next;
+    } else {
+      const next = d[2];
+      if (Math.abs(dot(next, f)) > PARALLEL_COS) f = turnWith(p, next, f, f);
+      p = next;
+    }
+    const round = v => v.map(x => (Math.abs(x) < 1e-12 ? 0 : Math.round(x * 1e12) / 1e12));
+    this.applyOrientation([...round(f), ...round(p), ...o.slice(6)],
+      `${key === 'fingers' ? 'Fingers point' : 'Palm faces'} ${d[1]}`);
+  }
+  applyOrientation(orientation, message) {
+    if (this.model.orient(orientation, this.left).error) { this.syncWrist(); return; }
+    this.snapshot();
+    this.orientation = orientation.slice();
+    this.update();
+    if (message) setStatus(message);
+  }
+  // The wrist group's inputs from the state, the clamped ones outlined.
+  syncWrist(clamps = this.lastPlacement ? this.lastPlacement.clamps : []) {
+    const clamped = new Set(clamps.map(c => c.name));
+    this.wrist.forEach((w, i) => {
+      const key = WRIST_CONTROLS[i][0], v = this.orientation[6 + i];
+      const range = $(`ctl-wrist-${key}`), num = $(`num-wrist-${key}`);
+      range.value = String(v);
+      range.setAttribute('aria-valuetext', `${fmt(v)} degrees`);
+      if (document.activeElement !== num) num.value = fmt(v);
+      range.closest('.control').classList.toggle('clamped', clamped.has(w.name));
+    });
+    const block = this.model.orientationToJson(this.orientation);
+    for (const key of ['fingers', 'palm']) {
+      const select = $(`ori-${key}`), name = block && block[key];
+      const named = typeof name === 'string' && DIRECTIONS.some(d => d[0] === name);
+      const other = select.querySelector('option[value=other]');
+      other.hidden = named;
+      other.textContent = named ? 'other' : `other (${typeof name === 'string' ? name : 'as saved'})`;
+      select.value = named ? name : 'other';
+    }
+  }
+
   bind() {
     $('undo').onclick = () => this.undo();
     $('redo').onclick = () => this.redo();
@@ -155,7 +310,11 @@ class Studio {
     for (const r of document.querySelectorAll('input[name=hand]'))
       r.addEventListener('change', () => {
         this.snapshot();
-        this.left = r.value === 'left' && r.checked;
+        const left = r.value === 'left' && r.checked;
+        // The other hand's orientation is the mirror image (mirroredOrientation,
+        // as the CLI's --hand): a right H points left, a left H right.
+        if (left !== this.left) this.orientation = this.model.mirrorOrientation(this.orientation);
+        this.left = left;
         this.update();
       });
     for (const b of document.querySelectorAll('[data-view]')) b.onclick = () => this.view.setView(b.dataset.view, this.model.pose(this.values, this.left).landmarks);
@@ -213,7 +372,7 @@ class Studio {
   }
 
   // ---- state, undo/redo ----
-  state() { return { values: this.values.slice(), left: this.left }; }
+  state() { return { values: this.values.slice(), left: this.left, orientation: this.orientation.slice() }; }
   snapshot() {
     this.undoStack.push(this.state());
     if (this.undoStack.length > 500) this.undoStack.shift();
@@ -224,6 +383,7 @@ class Studio {
   restoreState(s) {
     this.values = s.values.slice();
     this.left = s.left;
+    this.orientation = s.orientation.slice();
     document.querySelector(`input[name=hand][value=${s.left ? 'left' : 'right'}]`).checked = true;
     this.update();
   }
@@ -237,9 +397,10 @@ class Studio {
     this.undoStack.push(this.state());
     this.restoreState(this.redoStack.pop());
   }
-  apply(values, message) {
+  apply(values, message, orientation) {
     this.snapshot();
     this.values = values.slice();
+    if (orientation) this.orientation = orientation.slice();
     this.update();
     if (message) setStatus(message);
   }
@@ -260,7 +421,11 @@ class Studio {
     const pose = this.model.pose(this.values, this.left);
     this.lastPose = pose;
     this.view.setPose(pose.bodies, this.left);
+    const placement = this.model.orient(this.orientation, this.left);
+    this.lastPlacement = placement.error ? null : placement;
+    if (!placement.error) this.view.setOrientation(placement);
     this.syncInputs(pose.clamps);
+    this.syncWrist();
     this.renderClamps(pose.clamps);
     this.renderCompare();  // after: it poses the compared hand into the same buffers
     this.updateButtons();
@@ -287,7 +452,24 @@ class Studio {
       const [d, k] = c.name.split('.');
       (h[d] ??= {})[k] = this.values[i];
     });
+    // The orientation block only when it is not the citation form, which is
+    // what a handshape without one means (docs/file_formats.md).
+    if (!isCitation(this.orientation)) {
+      const block = this.model.orientationToJson(this.orientation);
+      if (block) h.orientation = block;
+    }
     return h;
+  }
+  // A handshape/1 object's orientation as the 9 numbers (the citation form
+  // without one); an unreadable one says so and reads as the citation form.
+  orientationOf(h) {
+    if (!h || !h.orientation) return CITATION.slice();
+    try {
+      return this.model.orientationFromJson(h.orientation);
+    } catch (e) {
+      setStatus(`The orientation could not be read (${e.message}); showing fingers up, palm forward`, true);
+      return CITATION.slice();
+    }
   }
   valuesOf(h) {
     return this.controls.map(c => {
@@ -295,10 +477,11 @@ class Studio {
       return h[d] && typeof h[d][k] === 'number' ? h[d][k] : c.neutral;
     });
   }
-  loadHandshape(h) {
+  loadHandshape(h, orientation = this.orientationOf(h)) {
     const values = this.valuesOf(h);
     this.snapshot();
     this.values = values;
+    this.orientation = orientation.slice();
     this.left = h.hand === 'left';
     document.querySelector(`input[name=hand][value=${this.left ? 'left' : 'right'}]`).checked = true;
     this.update();
@@ -307,8 +490,14 @@ class Studio {
 
   // ---- feedback ----
   renderClamps(clamps) {
-    $('clamps').innerHTML = clamps.length
-      ? `<span class="warn">Clamped: ${clamps.map(c => `${c.control} ${fmt(c.asked)}° → ${fmt(c.used)}°`).join(', ')}</span>`
+    // The wrist's clamps (hs_orient) after the controls', by their labels.
+    const wrist = (this.lastPlacement ? this.lastPlacement.clamps : []).map(c => {
+      const w = WRIST_CONTROLS.find(x => x[0] === c.name);
+      return { control: `wrist ${w ? w[1].toLowerCase() : c.name} (${c.name.replace('_', ' ')})`, asked: c.asked, used: c.used };
+    });
+    const all = clamps.concat(wrist);
+    $('clamps').innerHTML = all.length
+      ? `<span class="warn">Clamped: ${all.map(c => `${c.control} ${fmt(c.asked)}° → ${fmt(c.used)}°`).join(', ')}</span>`
       : '<span class="ok">Every control within its range</span>';
   }
   async fetchFeedback() {
@@ -476,6 +665,12 @@ class Studio {
     s.frame = Math.max(0, Math.min(f, s.frames.length - 1));
     $('spell-scrub').value = String(s.frame);
     this.view.setPose(this.model.pose(s.frames[s.frame], this.left).bodies, this.left);
+    // The frame's orientation and the wrist's place (J and Z move, H, P, Q
+    // turn: docs/animation.md), when the server sends them.
+    if (s.orientations) {
+      const placement = this.model.orient(s.orientations[s.frame], this.left);
+      if (!placement.error) this.view.setOrientation(placement, s.positions[s.frame]);
+    }
     const t = s.frame / s.fps;
     let now = s.letters.findIndex(l => t < l.hold_end);
     if (now < 0) now = s.letters.length - 1;
@@ -488,7 +683,8 @@ class Studio {
     if (!s) return;
     this.pauseSpelling();
     const { frame } = s, letter = s.letters[s.letter];
-    this.apply(s.frames[frame], `Frame ${frame} of ${s.text} (${letter.character}) in the editor`);
+    this.apply(s.frames[frame], `Frame ${frame} of ${s.text} (${letter.character}) in the editor`,
+               s.orientations ? s.orientations[frame] : null);
   }
 
   // ---- library ----
@@ -570,7 +766,13 @@ class Studio {
       label.className = 'name';
       label.textContent = e.display;
       b.appendChild(label);
-      b.onclick = () => { this.loadHandshape({ ...e.handshape, hand: this.left ? 'left' : 'right' }); setStatus(`Started from ${e.display}`); };
+      // The library's shapes are right hands: the left hand takes the
+      // mirrored orientation (mirroredOrientation, as the CLI's --hand).
+      b.onclick = () => {
+        const o = this.orientationOf(e.handshape);
+        this.loadHandshape({ ...e.handshape, hand: this.left ? 'left' : 'right' }, this.left ? this.model.mirrorOrientation(o) : o);
+        setStatus(`Started from ${e.display}`);
+      };
       li.appendChild(b);
       list.appendChild(li);
     }
@@ -825,6 +1027,20 @@ function pictureOf(digit, key) {
   const bendAt = key === 'mcp' ? [[0, 0, 0], [0, 30, 0], [0, 55, 0]] : [[0, 0, 0], [0, 0, 40], [0, 0, 80]];
   return sketch(key === 'mcp' ? "the thumb's knuckle bending" : "the thumb's tip bending",
     bendAt.map((a, i) => line(chain(10, 30, 0, [30, 28, 22], a), i)).join('') + text(4, 60, '+ toward the palm'));
+}
+
+// The wrist's pictures: the forearm (a thick line from the left) and the
+// hand at the wrist at three angles, lightest first, with + marked.
+function wristPicture(key) {
+  const arm = '<line x1="6" y1="34" x2="56" y2="34" stroke="#e8d3c3" stroke-width="12" stroke-linecap="round"/>';
+  if (key === 'forearm_rotation')
+    return sketch('the forearm turning about its length: + palm down, − palm up',
+      arm + '<path d="M 30 16 A 14 8 0 1 1 30 52" fill="none" stroke="#0b5cad" stroke-width="2.5"/>' +
+      '<polygon points="26,49 33,55 33,46" fill="#0b5cad"/>' + text(64, 24, '+ palm down') + text(64, 54, '− palm up'));
+  const angles = key === 'flexion' ? [-40, 0, 40] : [-25, 0, 20];
+  return sketch(key === 'flexion' ? 'the hand bending at the wrist: + toward the palm' : 'the hand tilting at the wrist: + toward the thumb',
+    arm + angles.map((a, i) => line(chain(58, 34, 0, [36], [a]), i)).join('') +
+    text(96, 62, key === 'flexion' ? '+ palm' : '+ thumb') + text(96, 10, key === 'flexion' ? '− back' : '− pinky'));
 }
 
 // The picker's groups, in the order shown.

@@ -42,6 +42,7 @@ export class HandView {
     this.frameListeners = [];
     this.pending = false;
     this.frames = 0;
+    this.buildHandRoot();
     this.buildHand();
     this.skinned = { right: null, left: null };  // loaded GLB hands, per side
     this.left = false;
@@ -88,7 +89,7 @@ export class HandView {
       }
       mesh.name = info.body_names[b];
       group.add(mesh);
-      this.scene.add(group);
+      this.hand.add(group);
       this.bodies.push({ group, mesh });
     }
   }
@@ -109,7 +110,7 @@ export class HandView {
         m.name = `ghost ${mesh.name}`;
         m.renderOrder = 1;  // after the opaque hand, so it blends over it
         group.add(m);
-        this.scene.add(group);
+        this.hand.add(group);
         return { group, mesh: m };
       });
     }
@@ -169,9 +170,10 @@ export class HandView {
       const n = this.bodyMatrix(neutral.bodies, b);
       fromNeutral.push(n.invert().multiply(fileToPalm).multiply(bones[b].matrixWorld));
     }
-    // The bones hang directly under the scene, so their matrix is their world.
+    // The bones hang directly under the hand's root (buildHandRoot), so their
+    // matrix is their place in the palm frame.
     for (const bone of bones) {
-      this.scene.attach(bone);
+      this.hand.attach(bone);
       bone.matrixAutoUpdate = false;
     }
     mesh.removeFromParent();
@@ -228,7 +230,8 @@ export class HandView {
   /// (the hand must stay still under the signer's hand).
   frame(landmarks) {
     const pts = [];
-    for (let i = 0; i + 2 < landmarks.length; i += 3) pts.push(new THREE.Vector3(landmarks[i], landmarks[i + 1], landmarks[i + 2]));
+    this.hand.updateMatrix();  // the landmarks are in the palm frame; the root orients it
+    for (let i = 0; i + 2 < landmarks.length; i += 3) pts.push(new THREE.Vector3(landmarks[i], landmarks[i + 1], landmarks[i + 2]).applyMatrix4(this.hand.matrix));
     const box = new THREE.Box3().setFromPoints(pts);
     const centre = box.getCenter(new THREE.Vector3());
     const radius = Math.max(...pts.map(p => p.distanceTo(centre))) + FRAME_MARGIN_MM;
@@ -277,4 +280,65 @@ export class HandView {
 
   /// Calls f(renderer) after each rendered frame (tests, the latency benchmark).
   onFrame(f) { this.frameListeners.push(f); }
+
+  // ---- the hand's orientation and the forearm (docs/studio.md, "Wrist and
+  // forearm"; docs/conventions.md, "Orientation") ----
+
+  /// The hand's root: every body, bone and compared body hangs under it in
+  /// the palm frame, and it turns the palm frame to the hand's orientation.
+  /// The view's world is the palm frame of the citation form (fingers up,
+  /// palm forward), so a hand in its citation orientation is drawn exactly
+  /// as before and the camera presets keep their meaning; any other
+  /// orientation turns the hand (and its forearm) in front of the camera.
+  buildHandRoot() {
+    this.hand = new THREE.Group();
+    this.hand.name = 'hand root';
+    this.scene.add(this.hand);
+    // World (citation palm frame) from the signer's space: the inverse of
+    // the citation form's signer_from_palm, from the model itself.
+    const c = this.model.orient([0, 1, 0, 0, 0, 1, 0, 0, 0], false).signerFromPalm;
+    this.worldFromSigner = new THREE.Quaternion(c[1], c[2], c[3], c[0]).invert();
+    this.forearm = this.buildForearm();
+    this.hand.add(this.forearm);
+  }
+
+  /// The forearm behind the wrist (the paper's model ends at the wrist; the
+  /// forearm shows where the wrist angles put it): a flattened capsule along
+  /// the forearm frame's −z from the wrist's centre, as wide as a wrist
+  /// across the thumb side (y) and thinner through the palm (x). Sizes from
+  /// the hand's breadth: 0.66 of it across and 0.45 thick (an adult's wrist
+  /// is roughly 55 mm across and 38 mm thick; a drawing, not a measurement
+  /// of the model, which has no forearm geometry); 170 mm of it is drawn,
+  /// the part that shows under the hand.
+  buildForearm() {
+    const breadth = this.model.info.hand_breadth;
+    const width = 0.66 * breadth, thick = 0.45 * breadth, length = 170;
+    const geo = new THREE.CapsuleGeometry(width / 2, length, 6, 20);
+    geo.rotateX(Math.PI / 2);  // along z
+    geo.scale(thick / width, 1, 1);
+    geo.translate(0, 0, -length / 2 + width / 4);
+    const mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({ color: 0xcf9a78, roughness: 0.7 }));
+    mesh.name = 'forearm';
+    const group = new THREE.Group();
+    group.name = 'forearm';
+    group.matrixAutoUpdate = false;
+    group.add(mesh);
+    return group;
+  }
+
+  /// Orients the hand: `placement` is the model's (model.orient: the
+  /// signer-from-palm quaternion and the forearm's place in the palm frame),
+  /// `position` the wrist's centre in the signer's space, mm (a spelled J or
+  /// Z moves it; [0, 0, 0] otherwise).
+  setOrientation(placement, position = [0, 0, 0]) {
+    const q = placement.signerFromPalm;
+    this.hand.quaternion.copy(this.worldFromSigner).multiply(new THREE.Quaternion(q[1], q[2], q[3], q[0]));
+    this.hand.position.set(...position).applyQuaternion(this.worldFromSigner);
+    const f = placement.forearm;
+    this.forearm.matrix.compose(new THREE.Vector3(...f.position),
+                                new THREE.Quaternion(f.quaternion[1], f.quaternion[2], f.quaternion[3], f.quaternion[0]),
+                                new THREE.Vector3(1, 1, 1));
+    this.forearm.matrixWorldNeedsUpdate = true;
+    this.requestRender();
+  }
 }

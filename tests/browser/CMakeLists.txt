@@ -9,6 +9,11 @@ if(HANDSHAPE_NODE AND TARGET handshape_wasm AND EXISTS ${PROJECT_SOURCE_DIR}/nod
   set_tests_properties(browser_studio PROPERTIES
     ENVIRONMENT "HANDSHAPE_CLI=$<TARGET_FILE:handshape_cli>"
     LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
+  add_test(NAME browser_wrist
+           COMMAND ${HANDSHAPE_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/wrist.test.mjs)
+  set_tests_properties(browser_wrist PROPERTIES
+    ENVIRONMENT "HANDSHAPE_CLI=$<TARGET_FILE:handshape_cli>"
+    LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
   add_test(NAME browser_accounts
            COMMAND ${HANDSHAPE_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/accounts.test.mjs)
   set_tests_properties(browser_accounts PROPERTIES

@@ -103,7 +103,9 @@ describe('handshape studio in the browser', () => {
 
   test('loads the page with the model, the 16 controls and a rendered hand', async () => {
     const page = await openStudio(browser.context, studio.url);
-    assert.equal(await page.locator('#controls input[type=range]').count(), 16);
+    // The 16 controls of the digits, and the wrist's 3 (wrist.test.mjs).
+    assert.equal(await page.locator('#controls fieldset:not(.wrist) input[type=range]').count(), 16);
+    assert.equal(await page.locator('#wrist-controls input[type=range]').count(), 3);
     // The model's names stay on the page (docs/model.md), beside the signer's words.
     for (const label of ['Spread', 'Bend', 'Hook', 'MCP', 'IP'])
       assert.ok(await page.locator(`#controls label .model-name:text-is("${label}")`).count() > 0, label);
@@ -147,9 +149,9 @@ describe('handshape studio in the browser', () => {
       const d = document.getElementById(r.getAttribute('aria-describedby'));
       return d ? d.textContent.length : 0;
     }));
-    assert.equal(described.length, 16);
+    assert.equal(described.length, 16 + 3, 'the 16 controls and the wrist\'s 3');
     // ... with a picture of what the control does.
-    assert.equal(await page.locator('#controls .explain svg.picture').count(), 16);
+    assert.equal(await page.locator('#controls .explain svg.picture').count(), 16 + 3);
     for (const n of described) assert.ok(n > 20, 'an explanation of a sentence or more');
     // Hover shows it too.
     await page.locator('#ctl-ring-hook').blur();
@@ -409,7 +411,7 @@ describe('handshape studio in the browser', () => {
       const e = entries[entries.length - 1];
       await page.click(`[data-library="${e.id}"]`);
       for (const [digit, fields] of Object.entries(e.handshape))
-        if (typeof fields === 'object')
+        if (typeof fields === 'object' && digit !== 'orientation')
           for (const [k, v] of Object.entries(fields))
             assert.equal(await controlValue(page, `${digit}.${k}`), Math.round(v * 10) / 10, `${e.id} ${digit}.${k}`);
     }

@@ -5,13 +5,17 @@
 #include "handshape/studio/studio_server.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "support/run_command.h"
 #include "support/temp_dir.h"
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <httplib.h>
 #include <iterator>
 #include <string>
 
@@ -82,6 +86,65 @@ TEST(CliStudio, BeyondLoopbackItWarnsAndRequiresSignIn) {
   EXPECT_NE(err.find("warning: the studio listens on 0.0.0.0"), std::string::npos) << err;
   EXPECT_NE(err.find("HTTPS"), std::string::npos) << err;
   EXPECT_NE(err.find("has no admin yet"), std::string::npos) << err;
+}
+
+// The Spell box's frames (POST /api/spell, the hook in
+// apps/handshape/studio_commands.cpp) carry each frame's orientation and the
+// wrist's position, so the page plays H turned, and J and Z with their
+// movements (docs/animation.md, "J and Z"; docs/studio.md, "Spell").
+TEST(CliStudio, SpelledFramesCarryTheOrientationAndThePath) {
+  testing::TempDir dir;
+  const std::string command = "echo $$; exec " + kCli + " studio --port 0 --no-seed --db " +
+                              shellQuote(dir.file("a.sqlite")) + " 2>/dev/null";
+  FILE* out = ::popen(command.c_str(), "r");
+  ASSERT_NE(out, nullptr);
+  char line[4096];
+  ASSERT_NE(std::fgets(line, sizeof line, out), nullptr);
+  const int pid = std::atoi(line);
+  ASSERT_NE(std::fgets(line, sizeof line, out), nullptr) << "the studio printed nothing";
+  const std::string banner = line;
+  const std::size_t at = banner.find("127.0.0.1:");
+  ASSERT_NE(at, std::string::npos) << banner;
+  const int port = std::atoi(banner.c_str() + at + 10);
+  httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(60, 0);
+  const httplib::Result r =
+      client.Post("/api/spell", R"({"text": "hj", "letters_per_second": 4})", "application/json");
+  ::kill(pid, SIGTERM);
+  while (std::fgets(line, sizeof line, out) != nullptr) {
+  }
+  ::pclose(out);
+  ASSERT_TRUE(r) << "no answer";
+  ASSERT_EQ(r->status, 200) << r->body;
+  const nlohmann::json j = nlohmann::json::parse(r->body);
+  const auto& frames = j.at("frames");
+  const auto& orientations = j.at("orientations");
+  const auto& positions = j.at("positions");
+  ASSERT_GT(frames.size(), 30u);
+  ASSERT_EQ(orientations.size(), frames.size());
+  ASSERT_EQ(positions.size(), frames.size());
+  const double fps = j.at("fps").get<double>();
+  const auto& h = j.at("letters").at(0);
+  const auto mid = static_cast<std::size_t>(
+      std::lround((h.at("hold_start").get<double>() + h.at("hold_end").get<double>()) / 2 * fps));
+  // H held: U pointing to the signer's left (+X), the wrist at the origin.
+  const auto& o = orientations.at(mid);
+  ASSERT_EQ(o.size(), 9u);
+  constexpr double kEps = 1e-9;
+  EXPECT_NEAR(o[0].get<double>(), 1, kEps);
+  EXPECT_NEAR(o[1].get<double>(), 0, kEps);
+  EXPECT_NEAR(o[2].get<double>(), 0, kEps);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(positions.at(mid)[k].get<double>(), 0, kEps);
+  // J: the wrist travels (down) and the forearm supinates.
+  double travel = 0, rotation = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const auto& p = positions[f];
+    travel =
+        std::max(travel, std::hypot(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()));
+    rotation = std::min(rotation, orientations[f][8].get<double>());
+  }
+  EXPECT_GT(travel, 20) << "mm";
+  EXPECT_LT(rotation, -45) << "degrees of forearm rotation (supination)";
 }
 
 }  // namespace

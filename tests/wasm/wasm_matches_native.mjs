@@ -1,9 +1,12 @@
 // The studio's WebAssembly model against the native CLI: for random poses
 // (inside and beyond the control ranges, both hands), every landmark and body
 // transform must agree to 1e-9 mm (quaternions to 1e-12, up to sign), and the
-// clamps must be the same. Run by CTest:
+// clamps must be the same; with an orientation (random directions, the wrist
+// inside and beyond its limits) the hand's rotation in the signer's space,
+// the forearm's placement and the clamped wrist must agree too (hs_orient
+// against `handshape pose`'s "orientation"). Run by CTest:
 //   node wasm_matches_native.mjs <handshape CLI> <dir with handshape_model.js>
-import { execFileSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -32,6 +35,14 @@ const bodyCount = M._hs_body_count();
 const landmarkCount = M._hs_landmark_count();
 const inBuf = M._malloc(8 * 16), bodyBuf = M._malloc(8 * 7 * bodyCount);
 const lmBuf = M._malloc(8 * 3 * landmarkCount), clampBuf = M._malloc(8 * 3 * 16);
+const orientBuf = M._malloc(8 * 9), placeBuf = M._malloc(8 * 20), wristClampBuf = M._malloc(8 * 9);
+
+function wasmOrient(orientation, left) {
+  M.HEAPF64.set(orientation, orientBuf / 8);
+  const n = M._hs_orient(orientBuf, left ? 1 : 0, placeBuf, wristClampBuf);
+  const h = M.HEAPF64;
+  return { n, placement: Array.from(h.subarray(placeBuf / 8, placeBuf / 8 + 20)) };
+}
 
 function wasmPose(values, left) {
   M.HEAPF64.set(values, inBuf / 8);
@@ -55,7 +66,20 @@ function random() {
 
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-wasm-'));
 const poses = 40;
-let worst = 0, worstQ = 0, failures = 0;
+let worst = 0, worstQ = 0, failures = 0, wristClamped = 0;
+// Quaternions agree up to sign.
+function quaternionDifference(a, b) {
+  const s = Math.sign(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]) || 1;
+  return Math.max(...a.map((v, k) => Math.abs(v - s * b[k])));
+}
+const unit = () => {
+  for (;;) {
+    const v = [random() * 2 - 1, random() * 2 - 1, random() * 2 - 1];
+    const n = Math.hypot(...v);
+    if (n > 0.2) return v.map(x => x / n);
+  }
+};
+
 for (let p = 0; p < poses; ++p) {
   // 10% beyond each end of the range, so clamping is exercised too.
   const values = controls.map(c => {
@@ -68,9 +92,37 @@ for (let p = 0; p < poses; ++p) {
     const [digit, field] = c.name.split('.');
     (shape[digit] ??= {})[field] = values[i];
   });
+  // An orientation on every other pair of poses: random directions at least
+  // 40° from parallel, the wrist up to 30° beyond its limits.
+  let orientation = null;
+  if (p % 4 >= 2) {
+    let fingers, palm;
+    do { fingers = unit(); palm = unit(); }
+    while (Math.abs(fingers[0] * palm[0] + fingers[1] * palm[1] + fingers[2] * palm[2]) > Math.cos(40 * Math.PI / 180));
+    const wrist = [-100 + random() * 210, -60 + random() * 110, -110 + random() * 220];
+    orientation = [...fingers, ...palm, ...wrist];
+    shape.orientation = { fingers, palm, wrist_flexion: wrist[0], wrist_deviation: wrist[1], forearm_rotation: wrist[2] };
+  }
   const file = path.join(tmp, `pose${p}.json`);
   fs.writeFileSync(file, JSON.stringify(shape));
-  const native = JSON.parse(execFileSync(cli, ['pose', '--compact', file], { stdio: ['ignore', 'pipe', 'ignore'] }));
+  const run = spawnSync(cli, ['pose', '--compact', file], { encoding: 'utf8' });
+  const native = JSON.parse(run.stdout);
+  const o = native.orientation;
+  const wo = wasmOrient(orientation || [0, 1, 0, 0, 0, 1, 0, 0, 0], left);
+  const nativeWristClamped = /the wrist was clamped/.test(run.stderr);
+  if (nativeWristClamped !== (wo.n > 0)) {
+    console.error(`pose ${p}: wrist clamp differs: native ${nativeWristClamped}, wasm ${wo.n} clamped values`);
+    ++failures;
+  }
+  if (wo.n > 0) ++wristClamped;
+  worstQ = Math.max(worstQ, quaternionDifference(o.signer_from_palm_wxyz, wo.placement.slice(0, 4)),
+                    quaternionDifference(o.forearm.quaternion_wxyz, wo.placement.slice(7, 11)));
+  for (let k = 0; k < 3; ++k) {
+    worst = Math.max(worst, Math.abs(o.forearm.position[k] - wo.placement[4 + k]),
+                     Math.abs(o.fingers[k] - wo.placement[14 + k]), Math.abs(o.palm[k] - wo.placement[17 + k]));
+    const used = [o.wrist.flexion, o.wrist.deviation, o.wrist.forearm_rotation];
+    worst = Math.max(worst, Math.abs(used[k] - wo.placement[11 + k]));
+  }
   const w = wasmPose(values, left);
   for (let l = 0; l < landmarkCount; ++l)
     for (let k = 0; k < 3; ++k)
@@ -100,8 +152,31 @@ if (!Array.isArray(radii) || radii.length !== bodyCount || radii[0] !== null ||
   console.error(`capsule_radii: ${JSON.stringify(radii)}`);
   ++failures;
 }
-console.log(`${poses} poses: largest position difference ${worst.toExponential(2)} mm, ` +
-            `largest quaternion difference ${worstQ.toExponential(2)}`);
+// The orientation's JSON round trip and mirror (the page saves and opens
+// orientations through them): H's block reads as fingers left, palm back.
+const text = M._malloc(256);
+M.stringToUTF8('{"fingers": "left", "palm": "back", "wrist_flexion": 12.5}', text, 256);
+const parsed = M._hs_orientation_from_json(text, orientBuf);
+const read = Array.from(M.HEAPF64.subarray(orientBuf / 8, orientBuf / 8 + 9));
+if (parsed !== 0 || read.join(',') !== '1,0,0,0,0,-1,12.5,0,0') {
+  console.error(`hs_orientation_from_json: ${parsed} [${read}]`);
+  ++failures;
+}
+const written = JSON.parse(M.UTF8ToString(M._hs_orientation_to_json(orientBuf)));
+if (written.fingers !== 'left' || written.palm !== 'back' || written.wrist_flexion !== 12.5) {
+  console.error(`hs_orientation_to_json: ${JSON.stringify(written)}`);
+  ++failures;
+}
+M._hs_mirror_orientation(orientBuf, orientBuf);
+if (M.HEAPF64[orientBuf / 8] !== -1) { console.error('hs_mirror_orientation kept the fingers left'); ++failures; }
+M.stringToUTF8('{"fingers": "sideways"}', text, 256);
+if (M._hs_orientation_from_json(text, orientBuf) !== -1 || !/sideways/.test(M.UTF8ToString(M._hs_last_error()))) {
+  console.error(`an unknown direction was not refused: ${M.UTF8ToString(M._hs_last_error())}`);
+  ++failures;
+}
+if (wristClamped === 0) { console.error('no pose clamped the wrist: the clamp check did not run'); ++failures; }
+console.log(`${poses} poses (${poses / 2} oriented, ${wristClamped} with the wrist clamped): largest position ` +
+            `difference ${worst.toExponential(2)} mm, largest quaternion difference ${worstQ.toExponential(2)}`);
 if (worst > 1e-9) { console.error('positions differ by more than 1e-9 mm'); ++failures; }
 if (worstQ > 1e-12) { console.error('quaternions differ by more than 1e-12'); ++failures; }
 console.log(failures ? `0 passed, 1 failed` : `1 passed, 0 failed`);

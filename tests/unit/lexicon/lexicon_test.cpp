@@ -228,6 +228,48 @@ TEST_P(LexiconRevisions, EverySaveIsANewRevisionAndNothingIsLost) {
   EXPECT_EQ(l.revision(id, 9).kind(), LexiconErrorKind::NotFound);
 }
 
+// The orientation needs no migration: a revision stores each hand as its
+// handshape/1 JSON text, whose optional "orientation" block carries it
+// (docs/file_formats.md). A revision written without one (every revision
+// before the studio had wrist controls) reads as the citation form; one with
+// an orientation comes back as saved, and the old revision stays as it was.
+TEST_P(LexiconRevisions, TheOrientationIsKeptAndARevisionWithoutOneIsTheCitationForm) {
+  const std::string path = storage.fresh();
+  Lexicon l = openLexicon(path);
+  {
+    std::unique_ptr<RawDb> raw = RawDb::open(path);
+    ASSERT_TRUE(raw->exec(
+        "INSERT INTO signs (id, created_at) VALUES (9, '2020-01-01T00:00:00Z');"
+        "INSERT INTO revisions (sign_id, number, created_at, transcriber, gloss, gloss_key, "
+        "dominant) VALUES (9, 1, '2020-01-01T00:00:00Z', 'old', 'HORSE', 'horse', "
+        "'{\"format\": \"handshape/1\", \"index\": {\"bend\": 0}}')"))
+        << raw->error();
+  }
+  LexiconResult<Revision> old = l.current(9);
+  ASSERT_TRUE(old.ok()) << old.error();
+  EXPECT_FALSE(old.value().content.dominant.orientation.has_value());
+  EXPECT_TRUE(old.value().content.dominant.orientation.value_or(HandOrientation{}).isCitation());
+
+  // H's orientation (fingers to the signer's left, palm back) with the wrist
+  // bent, as the studio's wrist controls save it.
+  SignContent h = sign("HORSE");
+  h.dominant.orientation =
+      makeOrientation(Vec3::UnitX(), -Vec3::UnitZ(), {.flexion = 12.5, .forearm_rotation = -40})
+          .value();
+  LexiconResult<Revision> saved = l.reviseSign(9, h, 1);
+  ASSERT_TRUE(saved.ok()) << saved.error();
+  LexiconResult<Revision> back = l.current(9);
+  ASSERT_TRUE(back.ok()) << back.error();
+  ASSERT_TRUE(back.value().content.dominant.orientation.has_value());
+  EXPECT_EQ(*back.value().content.dominant.orientation, *h.dominant.orientation);
+  // Every revision kept: the first still has none.
+  LexiconResult<std::vector<Revision>> history = l.history(9);
+  ASSERT_TRUE(history.ok()) << history.error();
+  ASSERT_EQ(history.value().size(), 2u);
+  EXPECT_FALSE(history.value()[0].content.dominant.orientation.has_value());
+  EXPECT_TRUE(history.value()[1].content.dominant.orientation.has_value());
+}
+
 TEST_P(LexiconRevisions, RestoreAppendsACopyOfTheOldRevision) {
   Lexicon l = openLexicon(storage.fresh());
   SignContent original = sign("TREE", 15);
