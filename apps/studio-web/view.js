@@ -20,6 +20,9 @@ const SPANS = [null, [1, 2], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [9, 10], [1
 // Framing (frame): room around the landmarks, mm, about a finger's thickness
 // (the landmarks are on the bones' axes, the skin is around them).
 const FRAME_MARGIN_MM = 15;
+// How far the drawn forearm's end reaches past the wrist's centre into the
+// palm, mm (buildForearm).
+const WRIST_OVERLAP_MM = 10;
 
 export class HandView {
   constructor(holder, model) {
@@ -309,14 +312,15 @@ export class HandView {
   /// the hand's breadth: 0.66 of it across and 0.45 thick (an adult's wrist
   /// is roughly 55 mm across and 38 mm thick; a drawing, not a measurement
   /// of the model, which has no forearm geometry); 170 mm of it is drawn,
-  /// the part that shows under the hand.
+  /// the part that shows under the hand, its rounded end reaching
+  /// WRIST_OVERLAP_MM into the palm so that no gap opens at the wrist.
   buildForearm() {
     const breadth = this.model.info.hand_breadth;
     const width = 0.66 * breadth, thick = 0.45 * breadth, length = 170;
     const geo = new THREE.CapsuleGeometry(width / 2, length, 6, 20);
     geo.rotateX(Math.PI / 2);  // along z
     geo.scale(thick / width, 1, 1);
-    geo.translate(0, 0, -length / 2 + width / 4);
+    geo.translate(0, 0, -length / 2 - width / 2 + WRIST_OVERLAP_MM);
     const mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({ color: 0xcf9a78, roughness: 0.7 }));
     mesh.name = 'forearm';
     const group = new THREE.Group();

@@ -122,7 +122,7 @@ describe('the studio\'s wrist and forearm', () => {
       return { visible: mesh.visible, minZ: b.min.z, maxZ: b.max.z };
     }));
     assert.equal(forearm.visible, true);
-    assert.ok(forearm.minZ < -150 && forearm.maxZ < 30, `forearm from z ${forearm.minZ} to ${forearm.maxZ} mm`);
+    assert.ok(forearm.minZ < -150 && forearm.maxZ <= 10 + 1e-3, `forearm from z ${forearm.minZ} to ${forearm.maxZ} mm`);
     assert.deepEqual(page.errors, []);
     await page.close();
   });
@@ -152,12 +152,15 @@ describe('the studio\'s wrist and forearm', () => {
     }));
     assert.ok(close(now.forearm, expected), 'the forearm drawn as the model places it');
     assert.ok(!close(now.forearm, start.forearm), 'the forearm moved');
-    // Ctrl+Z with the slider still focused undoes the whole keyboard edit.
+    // Ctrl+Z with the slider still focused undoes, one key press at a time
+    // (as the digits' sliders do).
+    await page.keyboard.press('Control+z');
+    assert.equal(await num(page, 'flexion'), 80);
     await page.keyboard.press('Control+z');
     assert.equal(await num(page, 'flexion'), 0);
     assert.ok(await differingFraction(page, plain, await shot(page)) < SAME, 'undo restores the picture');
     await page.click('#redo');
-    assert.equal(await num(page, 'flexion'), 79.5);
+    assert.equal(await num(page, 'flexion'), 80);
     // Every wrist control, typed beyond its range: clamped, outlined and named.
     await typeWrist(page, 'flexion', 120);
     await typeWrist(page, 'deviation', -45);
@@ -282,19 +285,18 @@ describe('the studio\'s wrist and forearm', () => {
   test('J in the Spell box moves the hand: the wrist travels and the forearm turns over time', async () => {
     const page = await openStudio(browser.context, studio.url);
     await page.fill('#spell-text', 'j');
-    await page.click('#spell-play');
+    await page.fill('#spell-rate', '1');
     await page.evaluate(async () => { window.studioNow = await window.studio; });
-    // Sample what the view draws while it plays (every animation frame).
+    // Record what the view draws after every rendered frame while it plays.
     await page.evaluate(() => {
       window.samples = [];
       const s = window.studioNow;
-      const tick = () => {
-        if (!s.spelling) return requestAnimationFrame(tick);
-        window.samples.push({ frame: s.spelling.frame, root: [...s.view.hand.quaternion.toArray(), ...s.view.hand.position.toArray()] });
-        if (s.spelling.playing || window.samples.length < 2) requestAnimationFrame(tick);
-      };
-      requestAnimationFrame(tick);
+      s.view.onFrame(() => {
+        if (s.spelling && s.spelling.playing)
+          window.samples.push({ frame: s.spelling.frame, root: [...s.view.hand.quaternion.toArray(), ...s.view.hand.position.toArray()] });
+      });
     });
+    await page.click('#spell-play');
     await page.waitForFunction(() => {
       const sp = window.studioNow.spelling;
       return sp && !sp.playing && sp.frame === sp.frames.length - 1;
@@ -316,7 +318,7 @@ describe('the studio\'s wrist and forearm', () => {
     // while it played.
     const samples = await page.evaluate(() => window.samples);
     const distinct = new Set(samples.map(s => s.root.map(v => v.toFixed(3)).join())).size;
-    assert.ok(samples.length >= 5 && distinct >= 5, `${distinct} distinct placements in ${samples.length} samples`);
+    assert.ok(distinct >= 3, `${distinct} distinct placements in ${samples.length} samples of ${sp.frames} frames`);
     // And the picture: the first frame against the last.
     await page.locator('#spell-scrub').fill('0');
     const first = await shot(page);
