@@ -230,6 +230,19 @@ describe('the studio\'s wrist and forearm', () => {
     assert.equal(await page.inputValue('#ori-palm'), h.handshape.orientation.palm);
     const handshape = () => page.evaluate(() => window.studio.then(s => s.handshape()));
     assert.deepEqual((await handshape()).orientation, h.handshape.orientation);
+    // P and Q too (fingers down-forward and down: named diagonals show as
+    // "other"), their blocks kept exactly.
+    for (const id of ['p', 'q']) {
+      const e = entries.find(x => x.id === id);
+      assert.ok(e && e.handshape.orientation, `the library has ${id} with an orientation`);
+      await page.fill('#library-search', id);
+      await page.click(`[data-library="${id}"]`);
+      assert.deepEqual((await handshape()).orientation, e.handshape.orientation, id);
+      const fingers = e.handshape.orientation.fingers;
+      assert.equal(await page.inputValue('#ori-fingers'), ['up', 'down', 'forward', 'back', 'left', 'right'].includes(fingers) ? fingers : 'other');
+    }
+    await page.fill('#library-search', 'h');
+    await page.click('[data-library="h"]');
     // The left hand: the mirror image (X → −X), as the CLI's --hand.
     await page.check('input[name=hand][value=left]');
     await page.click('[data-library="h"]');
