@@ -16,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 namespace handshape::cli {
@@ -36,6 +37,18 @@ std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence) {
       o.weights[i] = f.present[i] ? std::clamp(f.confidence[i], 0.0, 1.0) : 0.0;
       o.positions_mm[i] = f.present[i] ? Vec3(to_mm * f.points[i]) : Vec3::Zero();
     }
+    if (f.arm && f.arm->any()) {
+      ObservedArm arm;
+      for (const auto& [from, to] :
+           {std::pair<const ArmPoint*, ObservedArmPoint*>{&f.arm->elbow, &arm.elbow},
+            {&f.arm->shoulder, &arm.shoulder},
+            {&f.arm->other_shoulder, &arm.other_shoulder}}) {
+        if (!from->present()) continue;
+        to->position_mm = to_mm * from->position;
+        to->weight = std::clamp(from->confidence, 0.0, 1.0);
+      }
+      o.arm = arm;
+    }
     out.push_back(o);
   }
   return out;
@@ -47,6 +60,33 @@ std::string_view residualName(FitResidual r) {
 
 nlohmann::json number(double v, double scale = 1000.0) {
   return std::round(v * scale) / scale;  // keep the JSON readable: 0.001 units
+}
+
+nlohmann::json wristJson(const WristAngles& w, bool rotation_known) {
+  return {{"flexion", number(w.flexion)},
+          {"deviation", number(w.deviation)},
+          {"forearm_rotation",
+           rotation_known ? nlohmann::json(number(w.forearm_rotation)) : nlohmann::json(nullptr)}};
+}
+
+// The arm's reading of a frame (docs/fitting.md, "Orientation from the arm";
+// docs/file_formats.md, "handshape-fit/1").
+nlohmann::json armJson(const ArmFit& arm) {
+  nlohmann::json j;
+  j["wrist"] = wristJson(arm.wrist, arm.forearm_rotation_known);
+  j["wrist_unclamped"] = wristJson(arm.unclamped, arm.forearm_rotation_known);
+  j["clamped"] = arm.clamped;
+  j["forearm_rotation_known"] = arm.forearm_rotation_known;
+  j["elbow_bend_deg"] =
+      arm.elbow_bend_deg ? nlohmann::json(number(*arm.elbow_bend_deg)) : nlohmann::json(nullptr);
+  j["signer_frame"] = std::string(name(arm.signer_frame));
+  const Vec3& f = arm.orientation.fingers;
+  const Vec3& p = arm.orientation.palm;
+  j["orientation"] = {{"fingers", {number(f.x(), 1e4), number(f.y(), 1e4), number(f.z(), 1e4)}},
+                      {"fingers_name", directionName(f)},
+                      {"palm", {number(p.x(), 1e4), number(p.y(), 1e4), number(p.z(), 1e4)}},
+                      {"palm_name", directionName(p)}};
+  return j;
 }
 
 nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel& model, Side side,
@@ -77,11 +117,21 @@ nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel&
        {number(fit.root.translation.x()), number(fit.root.translation.y()),
         number(fit.root.translation.z())}}};
   j["hand_length_mm"] = number(fit.handLengthMm(model));
+  if (fit.arm) j["arm"] = armJson(*fit.arm);
   if (matcher != nullptr) {
+    // With the arm's orientation, H and U (P and K, Q and G) are told apart
+    // by it; without, they are one candidate (docs/fitting.md, "Nearest
+    // handshape").
+    const auto count = static_cast<std::size_t>(nearest_count);
+    const std::vector<HandshapeMatch> matches =
+        fit.arm ? matcher->nearest(fit.controls, count, fit.arm->orientation, side)
+                : matcher->nearest(fit.controls, count);
     nlohmann::json nearest = nlohmann::json::array();
-    for (const HandshapeMatch& m :
-         matcher->nearest(fit.controls, static_cast<std::size_t>(nearest_count)))
-      nearest.push_back({{"name", m.name}, {"distance_mm", number(m.distance_mm)}});
+    for (const HandshapeMatch& m : matches) {
+      nlohmann::json n = {{"name", m.name}, {"distance_mm", number(m.distance_mm)}};
+      if (m.orientation_deg) n["orientation_deg"] = number(*m.orientation_deg);
+      nearest.push_back(std::move(n));
+    }
     j["nearest"] = nearest;
   }
   return j;
@@ -132,13 +182,22 @@ void drawProgress(std::size_t done, std::size_t total) {
 }
 
 // Candidates: the built-in library's entries unless --shapes names a file.
-// Entries that share another's handshape (J = I + movement, P = K +
-// orientation) are left out: a static frame cannot tell them apart.
+// Entries that share another's handshape by a movement (J = I + movement)
+// are left out: a static frame cannot tell them apart. Those that share it by
+// an orientation (P = K turned) compete only in frames whose orientation the
+// arm gives (docs/fitting.md, "Nearest handshape").
 Result<std::vector<NamedHandshape>> candidateShapes(const FitSettings& settings) {
   std::vector<NamedHandshape> shapes;
   if (settings.shapes.empty()) {
-    for (const LibraryEntry& e : HandshapeLibrary::builtin().entries())
-      if (e.same_handshape_as.empty()) shapes.push_back({e.displayName(), e.handshape.controls});
+    for (const LibraryEntry& e : HandshapeLibrary::builtin().entries()) {
+      NamedHandshape shape(e.displayName(), e.handshape.controls);
+      if (!e.same_handshape_as.empty()) {
+        if (!e.handshape.orientation) continue;
+        shape.orientation = e.handshape.orientation;
+        shape.needs_orientation = true;
+      }
+      shapes.push_back(std::move(shape));
+    }
     return shapes;
   }
   Result<std::string> text =
@@ -197,19 +256,38 @@ nlohmann::json fitDocument(const LandmarkSequence& sequence, const FitSettings& 
   }
   nlohmann::json list = nlohmann::json::array();
   std::vector<double> medians, p95s;
-  std::size_t fitted = 0;
+  std::vector<double> flexions, deviations, rotations;
+  std::size_t fitted = 0, with_arm = 0, clamped = 0;
   for (std::size_t i = 0; i < fits.size(); ++i) {
     list.push_back(frameJson(i, fits[i], model, options.side, &matcher, settings.nearest_count));
     if (!fits[i].report.usable()) continue;
     ++fitted;
     medians.push_back(fits[i].report.medianResidualMm());
     p95s.push_back(fits[i].report.percentileResidualMm(0.95));
+    if (const std::optional<ArmFit>& arm = fits[i].arm) {
+      ++with_arm;
+      if (arm->clamped) ++clamped;
+      flexions.push_back(arm->unclamped.flexion);
+      deviations.push_back(arm->unclamped.deviation);
+      if (arm->forearm_rotation_known) rotations.push_back(arm->unclamped.forearm_rotation);
+    }
   }
   out["summary"] = {{"frames", fits.size()},
                     {"fitted", fitted},
                     {"median_of_frame_median_residual_mm", number(percentile(medians, 0.5))},
                     {"median_of_frame_p95_residual_mm", number(percentile(p95s, 0.5))},
                     {"p95_of_frame_p95_residual_mm", number(percentile(p95s, 0.95))}};
+  if (with_arm > 0) {
+    auto median = [](const std::vector<double>& v) {
+      return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(number(percentile(v, 0.5)));
+    };
+    out["summary"]["arm"] = {{"frames", with_arm},
+                             {"clamped", clamped},
+                             {"forearm_rotation_known", rotations.size()},
+                             {"median_flexion", median(flexions)},
+                             {"median_deviation", median(deviations)},
+                             {"median_forearm_rotation", median(rotations)}};
+  }
   out["segments"] = segmentsJson(list);
   out["frames"] = list;
 

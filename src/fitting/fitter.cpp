@@ -181,6 +181,11 @@ bool FitOptions::isValid(std::string* why) const {
     return fail("proximal_bone_weight must be in [0, 1]");
   if (!(std::isfinite(cold_restart_rms_mm) && cold_restart_rms_mm >= 0))
     return fail("cold_restart_rms_mm must be >= 0 (0 disables cold restarts)");
+  if (!(std::isfinite(arm.min_elbow_bend_deg) && arm.min_elbow_bend_deg >= 0 &&
+        arm.min_elbow_bend_deg < 180))
+    return fail("arm.min_elbow_bend_deg must be in [0, 180) degrees");
+  if (!(std::isfinite(arm.min_forearm_length_mm) && arm.min_forearm_length_mm > 0))
+    return fail("arm.min_forearm_length_mm must be a positive number");
   return true;
 }
 
@@ -1048,6 +1053,18 @@ bool isFinite(const HandFit& h) {
 }  // namespace
 
 HandFit Fitter::fit(const ObservedLandmarks& observed, const HandFit* warm_start) const {
+  HandFit out = fitHand(observed, warm_start);
+  // The arm is read after the hand's fit, against its palm frame: the elbow
+  // does not constrain the hand's own landmarks (docs/fitting.md,
+  // "Orientation from the arm"), so the hand's fit is the same with or
+  // without it.
+  out.arm.reset();
+  if (observed.arm && out.report.usable())
+    out.arm = fitArm(out.root, options_.side, *observed.arm, model_.limits(), options_.arm);
+  return out;
+}
+
+HandFit Fitter::fitHand(const ObservedLandmarks& observed, const HandFit* warm_start) const {
   auto notFitted = [&](FitTermination why, std::string message) {
     HandFit none = warm_start != nullptr ? *warm_start : HandFit{};
     none.report = FitReport{};

@@ -32,7 +32,9 @@ Result<std::vector<NamedHandshape>> parseNamedHandshapes(std::string_view text) 
     if (h.value().name.empty()) return Error{at + ": needs a non-empty \"name\""};
     for (const NamedHandshape& seen : out)
       if (seen.name == h.value().name) return Error{at + ": duplicate name \"" + seen.name + "\""};
-    out.push_back({h.value().name, h.value().controls});
+    NamedHandshape shape(h.value().name, h.value().controls);
+    shape.orientation = h.value().orientation;
+    out.push_back(std::move(shape));
   }
   if (out.empty()) return Error{"no handshapes in the list"};
   return out;
@@ -43,6 +45,12 @@ double meanMovingLandmarkDistance(const HandModel& model, const HandshapeControl
   return handshapeDistance(model, a, b, LandmarkSet::Moving).mean_mm;
 }
 
+double orientationAngleDeg(const HandOrientation& a, const HandOrientation& b) {
+  const Mat3 relative = a.signerFromPalm().transpose() * b.signerFromPalm();
+  const double c = std::clamp((relative.trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c) / kDegToRad;
+}
+
 HandshapeMatcher::HandshapeMatcher(const HandModel& model,
                                    std::span<const NamedHandshape> candidates)
     : model_(model) {
@@ -51,23 +59,84 @@ HandshapeMatcher::HandshapeMatcher(const HandModel& model,
   for (const NamedHandshape& c : candidates) {
     names_.push_back(c.name);
     landmarks_.push_back(palmFrameLandmarks(model_, c.controls));
+    needs_orientation_.push_back(c.needs_orientation);
+    orientations_.push_back(c.orientation.value_or(HandOrientation{}));
+  }
+  // Groups: equal controls, at least one member oriented (U with H).
+  group_.resize(candidates.size());
+  grouped_.assign(candidates.size(), false);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    group_[i] = i;
+    for (std::size_t j = 0; j < candidates.size(); ++j) {
+      if (j == i || !(candidates[j].controls == candidates[i].controls)) continue;
+      if (!candidates[i].orientation && !candidates[j].orientation) continue;
+      grouped_[i] = true;
+      group_[i] = std::min(group_[i], j);
+    }
   }
 }
 
 std::vector<HandshapeMatch> HandshapeMatcher::nearest(const HandshapeControls& controls,
                                                       std::size_t count) const {
+  return rank(controls, count, nullptr, Side::Right);
+}
+
+std::vector<HandshapeMatch> HandshapeMatcher::nearest(const HandshapeControls& controls,
+                                                      std::size_t count,
+                                                      const HandOrientation& orientation,
+                                                      Side side) const {
+  return rank(controls, count, &orientation, side);
+}
+
+std::vector<HandshapeMatch> HandshapeMatcher::rank(const HandshapeControls& controls,
+                                                   std::size_t count,
+                                                   const HandOrientation* orientation,
+                                                   Side side) const {
   const PalmFrameLandmarks query = palmFrameLandmarks(model_, controls);
-  std::vector<double> distance(landmarks_.size());
-  for (std::size_t i = 0; i < landmarks_.size(); ++i)
+  const std::size_t n = landmarks_.size();
+  // Which candidates take part: without an orientation, all but the
+  // orientation-only ones (as before orientations existed); with one, per
+  // group only the member nearest in orientation.
+  std::vector<bool> ranked(n, true);
+  std::vector<std::optional<double>> angle(n);
+  if (orientation == nullptr) {
+    for (std::size_t i = 0; i < n; ++i) ranked[i] = !needs_orientation_[i];
+  } else {
+    std::vector<std::size_t> best(n, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!grouped_[i]) continue;
+      // The library states a right hand's orientations; a left hand's H
+      // points the other way (controls/orientation.h, mirroredOrientation).
+      const HandOrientation candidate =
+          side == Side::Left ? mirroredOrientation(orientations_[i]) : orientations_[i];
+      angle[i] = orientationAngleDeg(*orientation, candidate);
+      std::size_t& b = best[group_[i]];
+      if (b == n || *angle[i] < *angle[b]) b = i;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (grouped_[i]) ranked[i] = best[group_[i]] == i;
+  }
+  std::vector<double> distance(n);
+  std::vector<std::size_t> order;
+  order.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ranked[i]) continue;
     distance[i] = handshapeDistance(query, landmarks_[i]).mean_mm;
-  std::vector<std::size_t> order(landmarks_.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
+    order.push_back(i);
+  }
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return distance[a] < distance[b]; });
   order.resize(std::min(count, order.size()));
   std::vector<HandshapeMatch> out;
   out.reserve(order.size());
-  for (std::size_t i : order) out.push_back({i, names_[i], distance[i]});
+  for (std::size_t i : order) {
+    HandshapeMatch m;
+    m.index = i;
+    m.name = names_[i];
+    m.distance_mm = distance[i];
+    m.orientation_deg = angle[i];
+    out.push_back(std::move(m));
+  }
   return out;
 }
 

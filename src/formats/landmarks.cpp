@@ -17,6 +17,7 @@
 #include <cctype>
 #include <cmath>
 #include <initializer_list>
+#include <utility>
 
 namespace handshape {
 namespace {
@@ -251,10 +252,59 @@ Status checkUnits(LandmarkUnits file_units, const LandmarkReadOptions& options,
   return Ok{};
 }
 
+// The envelope's "arm" entry of one frame: null, or {"elbow", "shoulder",
+// "other_shoulder"}, each null or [x, y, z] or [x, y, z, confidence].
+Result<std::optional<ArmLandmarks>> readArm(const json& v, int frame) {
+  if (v.is_null()) return std::optional<ArmLandmarks>{};
+  const std::string where = "arm, " + frameWhere(frame);
+  if (!v.is_object()) return Error{where + ": expected an object or null, got " + typeName(v)};
+  if (Status s = rejectUnknown(v, where, {"elbow", "shoulder", "other_shoulder"}); !s)
+    return Error{s.error()};
+  ArmLandmarks arm;
+  for (const auto& [key, point] : {std::pair<const char*, ArmPoint*>{"elbow", &arm.elbow},
+                                   {"shoulder", &arm.shoulder},
+                                   {"other_shoulder", &arm.other_shoulder}}) {
+    const auto it = v.find(key);
+    if (it == v.end() || it->is_null()) continue;
+    const std::string at = where + ", " + key;
+    if (!it->is_array() || (it->size() != 3 && it->size() != 4))
+      return Error{at + ": expected [x, y, z] or [x, y, z, confidence]"};
+    Vec3 p;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (Status s = readCoordinate((*it)[k], at, kAxes[k], &p[static_cast<Eigen::Index>(k)]); !s)
+        return Error{s.error()};
+    double confidence = 1;
+    if (it->size() == 4) {
+      if (Status s = readCoordinate((*it)[3], at, "confidence", &confidence); !s)
+        return Error{s.error()};
+      if (confidence < 0 || confidence > 1)
+        return Error{at + ": confidence must be in [0, 1], got " + describeJson((*it)[3])};
+    }
+    point->position = p;
+    point->confidence = confidence;
+  }
+  if (!arm.any()) return std::optional<ArmLandmarks>{};
+  return std::optional<ArmLandmarks>{arm};
+}
+
+json armJson(const std::optional<ArmLandmarks>& arm) {
+  if (!arm || !arm->any()) return nullptr;
+  json out = json::object();
+  for (const auto& [key, point] : {std::pair<const char*, const ArmPoint*>{"elbow", &arm->elbow},
+                                   {"shoulder", &arm->shoulder},
+                                   {"other_shoulder", &arm->other_shoulder}}) {
+    if (!point->present()) continue;
+    json p = {point->position.x(), point->position.y(), point->position.z()};
+    if (point->confidence != 1.0) p.push_back(point->confidence);
+    out[key] = std::move(p);
+  }
+  return out;
+}
+
 Result<LandmarkSequence> readEnvelope(const json& v, const LandmarkReadOptions& options) {
-  if (Status s = rejectUnknown(
-          v, "",
-          {"format", "units", "fps", "handedness", "landmark_names", "frames", "confidence"});
+  if (Status s = rejectUnknown(v, "",
+                               {"format", "units", "fps", "handedness", "landmark_names", "frames",
+                                "confidence", "arm"});
       !s)
     return Error{s.error()};
   const json& format = v["format"];
@@ -326,6 +376,16 @@ Result<LandmarkSequence> readEnvelope(const json& v, const LandmarkReadOptions& 
                        ": expected a value in [0, 1], got " + describeJson(c[i])};
         if (fr.present[i]) fr.confidence[i] = value;
       }
+    }
+  }
+  if (const auto it = v.find("arm"); it != v.end()) {
+    if (!it->is_array() || it->size() != frames->size())
+      return Error{"arm: expected a list with one entry per frame (" +
+                   std::to_string(frames->size()) + ")"};
+    for (std::size_t f = 0; f < it->size(); ++f) {
+      Result<std::optional<ArmLandmarks>> arm = readArm((*it)[f], static_cast<int>(f));
+      if (!arm) return Error{arm.error()};
+      seq.frames[f].arm = arm.value();
     }
   }
   for (LandmarkFrame& fr : seq.frames)
@@ -572,6 +632,12 @@ Result<json> landmarksToJson(const LandmarkSequence& seq, const LandmarkWriteOpt
       }
       out["frames"] = std::move(frames);
       if (any_confidence) out["confidence"] = std::move(confidence);
+      if (std::any_of(seq.frames.begin(), seq.frames.end(),
+                      [](const LandmarkFrame& f) { return f.arm && f.arm->any(); })) {
+        json arms = json::array();
+        for (const LandmarkFrame& f : seq.frames) arms.push_back(armJson(f.arm));
+        out["arm"] = std::move(arms);
+      }
       return out;
     }
   }
@@ -596,8 +662,12 @@ LandmarkSequence convertUnits(const LandmarkSequence& seq, LandmarkUnits units) 
   out.units = units;
   if (units == seq.units) return out;
   const double scale = units == LandmarkUnits::ModelMillimetres ? 1000.0 : 1e-3;
-  for (LandmarkFrame& f : out.frames)
+  for (LandmarkFrame& f : out.frames) {
     for (Vec3& p : f.points) p *= scale;
+    if (f.arm)
+      for (ArmPoint* a : {&f.arm->elbow, &f.arm->shoulder, &f.arm->other_shoulder})
+        a->position *= scale;
+  }
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace handshape {
 namespace {
@@ -313,6 +314,94 @@ std::optional<std::string_view> poseHandComponent(const PoseHeader& header, Side
   return std::nullopt;
 }
 
+namespace {
+
+// Where a body component holds the arm points of one side, by point name
+// (docs/file_formats.md, "pose-format files"): MediaPipe Holistic's
+// POSE_LANDMARKS (LEFT_SHOULDER, RIGHT_ELBOW, ...; the full 33 points or a
+// subset, so never by index) and OpenPose BODY_25's pose_keypoints_2d
+// (RShoulder, LElbow, ...).
+struct ArmIndices {
+  std::size_t wrist = 0, elbow = 0, shoulder = 0, other_shoulder = 0;
+  std::size_t dims = 0;  ///< the component's coordinates per point
+};
+
+std::optional<std::size_t> pointIndex(const PoseComponent& c, std::string_view point) {
+  for (std::size_t i = 0; i < c.points.size(); ++i)
+    if (c.points[i] == point) return i;
+  return std::nullopt;
+}
+
+std::optional<ArmIndices> armIndices(const PoseHeader& header, Side side) {
+  struct Names {
+    std::string_view component, wrist, elbow, shoulder, other_shoulder;
+  };
+  const std::array<Names, 2> known =
+      side == Side::Left
+          ? std::array<Names, 2>{Names{"POSE_LANDMARKS", "LEFT_WRIST", "LEFT_ELBOW",
+                                       "LEFT_SHOULDER", "RIGHT_SHOULDER"},
+                                 Names{"pose_keypoints_2d", "LWrist", "LElbow", "LShoulder",
+                                       "RShoulder"}}
+          : std::array<Names, 2>{
+                Names{"POSE_LANDMARKS", "RIGHT_WRIST", "RIGHT_ELBOW", "RIGHT_SHOULDER",
+                      "LEFT_SHOULDER"},
+                Names{"pose_keypoints_2d", "RWrist", "RElbow", "RShoulder", "LShoulder"}};
+  for (const Names& n : known) {
+    const PoseComponent* c = header.component(n.component);
+    if (c == nullptr) continue;
+    const std::optional<std::size_t> wrist = pointIndex(*c, n.wrist);
+    const std::optional<std::size_t> elbow = pointIndex(*c, n.elbow);
+    if (!wrist || !elbow) continue;  // no arm without both
+    const std::size_t first = *header.componentOffset(n.component);
+    ArmIndices a;
+    a.wrist = first + *wrist;
+    a.elbow = first + *elbow;
+    const std::optional<std::size_t> shoulder = pointIndex(*c, n.shoulder);
+    const std::optional<std::size_t> other = pointIndex(*c, n.other_shoulder);
+    // A missing shoulder reads as not observed (its index is never used).
+    a.shoulder = shoulder ? first + *shoulder : header.totalPoints();
+    a.other_shoulder = other ? first + *other : header.totalPoints();
+    a.dims = c->format.empty() ? 0 : std::min(c->format.size() - 1, header.dims);
+    return a;
+  }
+  return std::nullopt;
+}
+
+// PoseHandOptions::ArmDepth::Lengths: the arm points' depth from their image
+// distances and the arm's proportions (docs/fitting.md, "Orientation from
+// the arm").
+void depthFromLengths(LandmarkSequence& sequence, const PoseHandOptions& options) {
+  constexpr std::size_t kWrist = 0, kMiddleMcp = 9;
+  std::vector<double> palms;
+  for (const LandmarkFrame& f : sequence.frames)
+    if (f.present[kWrist] && f.present[kMiddleMcp])
+      palms.push_back((f.points[kMiddleMcp] - f.points[kWrist]).norm());
+  if (palms.empty()) return;
+  const auto mid = palms.begin() + static_cast<std::ptrdiff_t>(palms.size() / 2);
+  std::nth_element(palms.begin(), mid, palms.end());
+  const double forearm = options.forearm_per_palm * *mid;
+  const double upper_arm = options.upper_arm_per_palm * *mid;
+  // Depth behind `from` (larger z: farther from the camera) of a point at
+  // image distance d, for a segment of `length`.
+  auto behind = [](const Vec3& from, const Vec3& to, double length) {
+    const double d = std::hypot(to.x() - from.x(), to.y() - from.y());
+    return from.z() + std::sqrt(std::max(0.0, length * length - d * d));
+  };
+  for (LandmarkFrame& f : sequence.frames) {
+    if (!f.arm) continue;
+    ArmLandmarks& a = *f.arm;
+    const Vec3 wrist = f.points[kWrist];
+    if (a.elbow.present()) a.elbow.position.z() = behind(wrist, a.elbow.position, forearm);
+    if (a.shoulder.present())
+      a.shoulder.position.z() =
+          a.elbow.present() ? behind(a.elbow.position, a.shoulder.position, upper_arm) : wrist.z();
+    if (a.other_shoulder.present())
+      a.other_shoulder.position.z() = a.shoulder.present() ? a.shoulder.position.z() : wrist.z();
+  }
+}
+
+}  // namespace
+
 Result<LandmarkSequence> poseHandLandmarks(const PoseFile& file, Side side,
                                            const PoseHandOptions& options) {
   const std::optional<std::string_view> name = poseHandComponent(file.header, side);
@@ -331,6 +420,37 @@ Result<LandmarkSequence> poseHandLandmarks(const PoseFile& file, Side side,
   // The component's own coordinates: its format minus the confidence letter.
   const std::size_t dims = c.format.empty() ? 0 : std::min(c.format.size() - 1, file.header.dims);
   const double z_scale = static_cast<double>(file.header.width);
+  // The arm, placed by its offsets from the body's wrist point at the hand's
+  // wrist landmark: the body's and the hand's z have different origins (the
+  // hips, the wrist), their x and y are the same image's pixels.
+  const std::optional<ArmIndices> arm = options.arm ? armIndices(file.header, side) : std::nullopt;
+  auto armPoints = [&](std::size_t frame, const Vec3& hand_wrist) -> std::optional<ArmLandmarks> {
+    auto point = [&](std::size_t index, Vec3* p) -> double {
+      if (index >= file.header.totalPoints()) return 0;
+      const auto conf = static_cast<double>(file.pointConfidence(frame, options.person, index));
+      if (!(conf > 0) || !std::isfinite(conf)) return 0;
+      *p = Vec3::Zero();
+      for (std::size_t d = 0; d < std::min<std::size_t>(arm->dims, 3); ++d)
+        (*p)[static_cast<Eigen::Index>(d)] =
+            static_cast<double>(file.coordinate(frame, options.person, index, d));
+      if (arm->dims >= 3) p->z() *= z_scale;
+      return p->allFinite() ? std::min(conf, 1.0) : 0.0;
+    };
+    Vec3 wrist = Vec3::Zero();
+    if (!(point(arm->wrist, &wrist) > 0)) return std::nullopt;
+    ArmLandmarks a;
+    for (const auto& [index, target] : {std::pair<std::size_t, ArmPoint*>{arm->elbow, &a.elbow},
+                                        {arm->shoulder, &a.shoulder},
+                                        {arm->other_shoulder, &a.other_shoulder}}) {
+      Vec3 p = Vec3::Zero();
+      const double conf = point(index, &p);
+      if (!(conf > 0)) continue;
+      target->position = hand_wrist + (p - wrist);
+      target->confidence = conf;
+    }
+    if (!a.any()) return std::nullopt;
+    return a;
+  };
   LandmarkSequence out;
   out.units = LandmarkUnits::ImagePixels;
   if (file.fps > 0) out.fps = file.fps;
@@ -365,8 +485,11 @@ Result<LandmarkSequence> poseHandLandmarks(const PoseFile& file, Side side,
     for (std::size_t i = 0; i < kLandmarkCount; ++i)
       if (lf.present[i]) lf.points[i].z() -= z_sum / z_count;
     if (lf.handPresent()) lf.handedness = side;
+    if (arm && lf.present[0]) lf.arm = armPoints(frame, lf.points[0]);
     out.frames.push_back(lf);
   }
+  if (arm && options.arm_depth == PoseHandOptions::ArmDepth::Lengths)
+    depthFromLengths(out, options);
   return out;
 }
 
@@ -390,9 +513,13 @@ LandmarkSequence scaledToWorldMetres(const LandmarkSequence& sequence, double mm
   LandmarkSequence out = sequence;
   out.units = LandmarkUnits::WorldMetres;
   const double factor = mm_per_unit / 1000.0;
-  for (LandmarkFrame& f : out.frames)
+  for (LandmarkFrame& f : out.frames) {
     for (std::size_t i = 0; i < kLandmarkCount; ++i)
       if (f.present[i]) f.points[i] *= factor;
+    if (f.arm)
+      for (ArmPoint* a : {&f.arm->elbow, &f.arm->shoulder, &f.arm->other_shoulder})
+        a->position *= factor;
+  }
   return out;
 }
 

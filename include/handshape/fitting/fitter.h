@@ -14,6 +14,7 @@
 
 #include "handshape/controls/controls.h"
 #include "handshape/core/math.h"
+#include "handshape/fitting/arm.h"
 #include "handshape/model/digits.h"
 #include "handshape/model/hand_model.h"
 
@@ -47,6 +48,11 @@ inline std::array<Vec3, 6> zeroPalmOffsets() {
 struct ObservedLandmarks {
   std::array<Vec3, kLandmarkCount> positions_mm = detail::zeroPositions();
   std::array<double, kLandmarkCount> weights{};  ///< default: all missing
+  /// The arm points of the hand's side, when a body tracker gives them
+  /// (fitting/arm.h). They do not enter the hand's fit; with an elbow present
+  /// the result gains HandFit::arm (docs/fitting.md, "Orientation from the
+  /// arm"). nullopt: no arm, the result is the hand alone.
+  std::optional<ObservedArm> arm{};
 
   /// All 21 landmarks present with weight 1.
   static ObservedLandmarks allPresent(const std::array<Vec3, kLandmarkCount>& positions_mm);
@@ -135,6 +141,9 @@ struct FitOptions {
   /// palm".
   std::array<Vec3, 6> palm_landmark_offset_per_hl = detail::zeroPalmOffsets();
 
+  /// Reading the wrist's angles off the arm points (fitting/arm.h).
+  ArmFitOptions arm{};
+
   /// The options for MediaPipe landmarks (docs/fitting.md, "Landmark
   /// conventions"): BoneDirections, proximal_bone_weight 0.1, and the palm
   /// offsets measured on MediaPipe's world landmarks (mediaPipePalmOffsets).
@@ -215,6 +224,10 @@ struct HandFit {
   /// Fitted hand length / the model's hand length.
   double scale = 1.0;
   FitReport report;
+  /// The wrist's angles and the hand's orientation in the signer's space,
+  /// when the frame's arm points include an elbow and the pose is a fit
+  /// (fitArm against `root`); nullopt otherwise.
+  std::optional<ArmFit> arm;
 
   /// The fitted hand length, mm.
   double handLengthMm(const HandModel& model) const { return scale * model.handLength(); }
@@ -245,6 +258,7 @@ class Fitter {
   const FitOptions& options() const { return options_; }
 
  private:
+  HandFit fitHand(const ObservedLandmarks& observed, const HandFit* warm_start) const;
   HandFit solve(const ObservedLandmarks& observed, const HandFit& start, FitStart how,
                 const HandFit* alternative = nullptr) const;
   HandFit coldStart(const ObservedLandmarks& observed) const;

@@ -14,23 +14,38 @@
 // enter. On the standard model it is the mean the studio and the lexicon show.
 
 #include "handshape/controls/controls.h"
+#include "handshape/controls/orientation.h"
 #include "handshape/core/math.h"
 #include "handshape/core/result.h"
 #include "handshape/library/distance.h"
 #include "handshape/model/hand_model.h"
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace handshape {
 
 /// A candidate handshape.
 struct NamedHandshape {
+  NamedHandshape() = default;
+  NamedHandshape(std::string name_, const HandshapeControls& controls_)
+      : name(std::move(name_)), controls(controls_) {}
+
   std::string name;
   HandshapeControls controls;
+  /// The orientation that tells this candidate from another with the same
+  /// controls (H = U turned, for a right hand; docs/handshapes.md), or
+  /// nullopt: the citation orientation when it shares its controls with an
+  /// oriented candidate (U, K, G), else no orientation at all.
+  std::optional<HandOrientation> orientation{};
+  /// Ranked only against frames with an orientation (H, P, Q: without one
+  /// they are their partners U, K, G under another name).
+  bool needs_orientation = false;
 };
 
 /// One ranked candidate.
@@ -38,7 +53,17 @@ struct HandshapeMatch {
   std::size_t index = 0;  ///< into the candidate list
   std::string name;
   double distance_mm = 0;  ///< handshapeDistance(...).mean_mm to the query (library/distance.h)
+  /// With an orientation given and a candidate that shares its controls with
+  /// an oriented one: the rotation angle between the frame's orientation and
+  /// the candidate's, degrees (nearestWithOrientation).
+  std::optional<double> orientation_deg{};
 };
+
+/// The angle of the rotation between two hand orientations (their
+/// signerFromPalm rotations), degrees in [0, 180]: 0 for the same fingers
+/// and palm directions, 180 between U (fingers up, palm forward) and H
+/// (fingers left, palm back).
+double orientationAngleDeg(const HandOrientation& a, const HandOrientation& b);
 
 /// Reads a list of named handshapes: either a JSON array of "handshape/1"
 /// objects or an object whose "handshapes" member is one. Each needs a
@@ -59,14 +84,36 @@ class HandshapeMatcher {
 
   /// The `count` nearest candidates, nearest first (fewer if the list is
   /// shorter). Ties keep the candidates' order.
+  /// Candidates with needs_orientation are left out, so this is the ranking
+  /// of the candidates without them.
   std::vector<HandshapeMatch> nearest(const HandshapeControls& controls,
                                       std::size_t count = 1) const;
+  /// The same ranking for a frame whose orientation in the signer's space is
+  /// known (fitting/arm.h), of a `side` hand: candidates with equal controls
+  /// of which at least one has an orientation (U and H, K and P, G and Q)
+  /// form a group, and only the member whose orientation is nearest to the
+  /// frame's (orientationAngleDeg; a member without one counts as the
+  /// citation orientation; a left hand compares with the mirrored
+  /// orientations) is ranked, at the group's distance. Every other
+  /// candidate is ranked as by nearest(). docs/fitting.md, "Nearest handshape".
+  std::vector<HandshapeMatch> nearest(const HandshapeControls& controls, std::size_t count,
+                                      const HandOrientation& orientation, Side side) const;
   std::size_t size() const { return names_.size(); }
 
  private:
   HandModel model_;
+  std::vector<HandshapeMatch> rank(const HandshapeControls& controls, std::size_t count,
+                                   const HandOrientation* orientation, Side side) const;
+
   std::vector<std::string> names_;
   std::vector<PalmFrameLandmarks> landmarks_;
+  std::vector<bool> needs_orientation_;
+  /// Per candidate: its group's id (the index of its first member) when it
+  /// shares its controls with an oriented candidate, else its own index.
+  std::vector<std::size_t> group_;
+  /// Per candidate: its orientation, the citation one when unset.
+  std::vector<HandOrientation> orientations_;
+  std::vector<bool> grouped_;
 };
 
 }  // namespace handshape

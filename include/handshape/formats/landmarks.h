@@ -53,6 +53,24 @@ constexpr bool isMetric(LandmarkUnits units) {
   return units == LandmarkUnits::WorldMetres || units == LandmarkUnits::ModelMillimetres;
 }
 
+/// One tracked arm point of a frame, in the hand landmarks' units.
+struct ArmPoint {
+  Vec3 position = Vec3::Zero();
+  double confidence = 0;  ///< in [0, 1]; 0 = not observed
+  bool present() const { return confidence > 0; }
+};
+
+/// The arm points of the hand's side that a body tracker gives with the hand
+/// (MediaPipe Holistic's POSE_LANDMARKS, OpenPose BODY_25), in the same
+/// frame and units as the hand's 21 landmarks. docs/fitting.md,
+/// "Orientation from the arm".
+struct ArmLandmarks {
+  ArmPoint elbow;           ///< the hand's own side
+  ArmPoint shoulder;        ///< the hand's own side
+  ArmPoint other_shoulder;  ///< the other side
+  bool any() const { return elbow.present() || shoulder.present() || other_shoulder.present(); }
+};
+
 /// The 21 landmarks of one frame, in MediaPipe order. A point that the file
 /// does not give (null, or a frame with no hand detected) has present = false,
 /// confidence 0 and position zero; readers never invent coordinates.
@@ -69,6 +87,9 @@ struct LandmarkFrame {
   /// Stored as given, never reinterpreted.
   std::optional<Side> handedness;
   double handedness_score = 0;  ///< the label's score, when given
+  /// The arm points, when the file gives them (pose-format files with a body
+  /// component; the envelope's "arm"); nullopt: none.
+  std::optional<ArmLandmarks> arm{};
 
   /// A frame with every point present (confidence 1).
   static LandmarkFrame full(const std::array<Vec3, kLandmarkCount>& points);

@@ -88,6 +88,38 @@ std::optional<std::string_view> poseHandComponent(const PoseHeader& header, Side
 /// Options of poseHandLandmarks.
 struct PoseHandOptions {
   std::size_t person = 0;  ///< which person of each frame
+  /// Also read the arm points of the hand's side (LandmarkFrame::arm) from a
+  /// body component: MediaPipe Holistic's POSE_LANDMARKS or OpenPose's
+  /// pose_keypoints_2d, found by their point names (the hand's wrist,
+  /// elbow, shoulder, the other shoulder).
+  bool arm = true;
+  /// Where the arm points' depth comes from (docs/fitting.md, "Orientation
+  /// from the arm").
+  enum class ArmDepth {
+    /// The body component's z, times the width like the hand's. MediaPipe
+    /// Pose's z is its weakest output: on the shared files it puts the
+    /// elbow 1-2 image widths nearer the camera than the wrist.
+    Stored,
+    /// From the image lengths and an adult's arm proportions: the elbow
+    /// lies `forearm_per_palm` palm lengths (the sequence's median wrist to
+    /// middle-finger MCP distance, 3D) from the wrist, behind it (farther
+    /// from the camera, as for a hand held in front of the body), so its
+    /// depth offset is sqrt(L² - d²) for an image distance d (0 when d ≥ L);
+    /// the shoulder likewise `upper_arm_per_palm` from the elbow, behind
+    /// it; the other shoulder at the shoulder's depth (a signer facing the
+    /// camera).
+    Lengths,
+  };
+  ArmDepth arm_depth = ArmDepth::Lengths;
+  /// Forearm (elbow to wrist) and upper arm (shoulder to elbow) lengths per
+  /// palm length (wrist to middle-finger MCP in MediaPipe's skeleton, the
+  /// length imageHandScale uses). Drillis & Contini's segment lengths
+  /// (1966, as tabulated in Winter, Biomechanics and Motor Control of Human
+  /// Movement), per body height: hand 0.108, forearm 0.146, upper arm
+  /// 0.186, so forearm 1.35 and upper arm 1.72 hand lengths; the standard
+  /// model's palm is 0.446 of its hand length (docs/fitting.md).
+  double forearm_per_palm = 3.03;
+  double upper_arm_per_palm = 3.86;
 };
 
 /// One hand of a `.pose` file as a landmark sequence in ImagePixels: x and y
@@ -99,6 +131,12 @@ struct PoseHandOptions {
 /// its present points (the shared files add a constant 625). A component without z (OpenPose 2D)
 /// has z = 0. Confidence is the point's weight; a point with confidence 0
 /// or a non-finite coordinate is missing. handedness = the component's side.
+/// With PoseHandOptions::arm and a body component that names the side's
+/// wrist and elbow, each frame whose hand wrist and body wrist are present
+/// gets LandmarkFrame::arm: elbow and shoulders (those present), each at the
+/// hand's wrist landmark plus its offset from the body's wrist point (x, y
+/// as stored, z times the width like the hand's), so that they share the
+/// hand's frame whatever the origins of the body's and the hand's z.
 /// Errors: no hand component for the side, not 21 points, no such person.
 Result<LandmarkSequence> poseHandLandmarks(const PoseFile& file, Side side,
                                            const PoseHandOptions& options = {});

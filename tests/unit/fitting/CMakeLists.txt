@@ -6,6 +6,7 @@ handshape_add_test(fitting_test
   fitter_test.cpp
   fitter_input_test.cpp
   nearest_handshape_test.cpp
+  arm_test.cpp
   LIBS handshape::fitting handshape::lexicon Ceres::ceres)
 # jacobian_test checks the private residual blocks of src/fitting.
 target_include_directories(fitting_test PRIVATE ${PROJECT_SOURCE_DIR}/src/fitting)
