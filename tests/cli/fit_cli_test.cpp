@@ -2,6 +2,8 @@
 // handshape that made them; bad input is refused; the real recording in
 // shared/external/tfjs-asl-hand fits frame by frame (docs/fitting-real.md).
 #include "handshape/core/file_io.h"
+#include "handshape/kinematics/forward_kinematics.h"
+#include "handshape/library/handshape_library.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -9,6 +11,7 @@
 #include "support/external_data.h"
 #include "support/run_command.h"
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -161,6 +164,96 @@ TEST_F(FitCli, RealRecordingFitsEveryFrameAndFindsTheLettersKIAndD) {
 // pixels, docs/fitting.md "Image coordinates") fits each detected hand, its
 // side from the component; a cut file is an error naming the offset and
 // writes nothing.
+// A right hand posed on the model as the library's `id`, in its library
+// orientation in the signer's space (the world: the camera's frame, x right,
+// y down, z away; docs/fitting.md, "Orientation from the arm"), as an
+// envelope in model millimetres; with `arm`, the elbow and shoulders placed
+// by HandPose::forearm for the wrist angles `wrist`.
+nlohmann::json letterEnvelope(const std::string& id, bool arm, const WristAngles& wrist) {
+  const LibraryEntry* e = HandshapeLibrary::builtin().findId(id);
+  EXPECT_NE(e, nullptr) << id;
+  const HandOrientation o = e->handshape.orientation.value_or(HandOrientation{});
+  Mat3 world_from_signer;
+  world_from_signer << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  PoseOptions options;
+  options.root = {world_from_signer * o.signerFromPalm(), Vec3(30, 80, 650)};
+  options.wrist = wrist;
+  HandPose pose;
+  poseFromControls(HandModel::standard(), e->handshape.controls, pose, nullptr, options);
+  nlohmann::json points = nlohmann::json::array();
+  for (const Vec3& p : pose.landmarks) points.push_back({p.x(), p.y(), p.z()});
+  nlohmann::json doc = {{"format", "handshape-landmarks/1"},
+                        {"units", "model_mm"},
+                        {"handedness", "right"},
+                        {"frames", nlohmann::json::array({points})}};
+  if (!arm) return doc;
+  // Forearm 260 mm, the elbow bent 90°: the shoulder 300 mm from the elbow
+  // on the thumb's side of the forearm (its +y, the reference of zero
+  // rotation), the other shoulder 360 mm to the signer's left.
+  const Vec3 z = pose.forearm.rotation.col(2);
+  const Vec3 y = pose.forearm.rotation.col(1);
+  const Vec3 elbow = pose.forearm.translation - 260.0 * z;
+  const Vec3 shoulder = elbow + 300.0 * y;
+  const Vec3 other = shoulder + 360.0 * (world_from_signer * Vec3::UnitX());
+  doc["arm"] = nlohmann::json::array({{{"elbow", {elbow.x(), elbow.y(), elbow.z()}},
+                                       {"shoulder", {shoulder.x(), shoulder.y(), shoulder.z()}},
+                                       {"other_shoulder", {other.x(), other.y(), other.z()}}}});
+  return doc;
+}
+
+// How close `handshape fit` reads the wrist angles of a noise-free frame,
+// degrees: the fitted palm rotation's error (well under 0.1°) plus the
+// output's rounding to 0.001.
+constexpr double kCliWristDeg = 0.2;
+
+TEST_F(FitCli, TheArmGivesTheWristAnglesAndTellsHFromU) {
+  WristAngles wrist;
+  wrist.flexion = 15;
+  wrist.deviation = -10;
+  wrist.forearm_rotation = 30;
+  auto fitLetter = [&](const std::string& id, bool arm) {
+    const std::string in = path(id + (arm ? "_arm" : "") + ".json");
+    EXPECT_TRUE(writeFileAtomic(in, letterEnvelope(id, arm, wrist).dump()).ok());
+    const std::string out = path(id + (arm ? "_arm" : "") + "_fit.json");
+    const auto run = runCommand(kCli + " fit " + shellQuote(in) + " -o " + shellQuote(out));
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    Result<std::string> text = readTextFile(out);
+    return text.ok() ? nlohmann::json::parse(text.value(), nullptr, false) : nlohmann::json();
+  };
+  for (const auto& [id, letter] :
+       std::vector<std::pair<std::string, std::string>>{{"u", "U"}, {"h", "H"}}) {
+    SCOPED_TRACE(id);
+    const nlohmann::json with = fitLetter(id, true);
+    ASSERT_TRUE(with.is_object());
+    const nlohmann::json& frame = with["frames"][0];
+    ASSERT_TRUE(frame.contains("arm"));
+    const nlohmann::json& arm = frame["arm"];
+    EXPECT_NEAR(arm["wrist"]["flexion"].get<double>(), wrist.flexion, kCliWristDeg);
+    EXPECT_NEAR(arm["wrist"]["deviation"].get<double>(), wrist.deviation, kCliWristDeg);
+    EXPECT_NEAR(arm["wrist"]["forearm_rotation"].get<double>(), wrist.forearm_rotation,
+                kCliWristDeg);
+    EXPECT_EQ(arm["clamped"], false);
+    EXPECT_EQ(arm["signer_frame"], "shoulders");
+    EXPECT_EQ(arm["orientation"]["fingers_name"], id == "h" ? "left" : "up");
+    EXPECT_EQ(frame["nearest"][0]["name"], letter);
+    EXPECT_TRUE(frame["nearest"][0].contains("orientation_deg"));
+    EXPECT_EQ(with["segments"][0]["name"], letter);
+    EXPECT_EQ(with["summary"]["arm"]["frames"], 1);
+    EXPECT_EQ(with["summary"]["arm"]["clamped"], 0);
+
+    // Without the arm: no arm block, and H reads as U, its handshape.
+    const nlohmann::json without = fitLetter(id, false);
+    ASSERT_TRUE(without.is_object());
+    EXPECT_FALSE(without["frames"][0].contains("arm"));
+    EXPECT_FALSE(without["summary"].contains("arm"));
+    EXPECT_EQ(without["frames"][0]["nearest"][0]["name"], "U");
+    EXPECT_FALSE(without["frames"][0]["nearest"][0].contains("orientation_deg"));
+    // The hand's fit is the same with and without the arm.
+    EXPECT_EQ(without["frames"][0]["handshape"], frame["handshape"]);
+    EXPECT_EQ(without["frames"][0]["root"], frame["root"]);
+  }
+}
+
 TEST_F(FitCli, PoseFileFitsEachDetectedHandWithSegments) {
   const std::string pose =
       testing::externalFile(HANDSHAPE_EXTERNAL_DIR, "pose-format/mediapipe.pose");
@@ -196,6 +289,16 @@ TEST_F(FitCli, PoseFileFitsEachDetectedHandWithSegments) {
   EXPECT_EQ(covered, fitted);  // every fitted frame has a nearest shape
   // The pixel-to-millimetre scale used is reported.
   EXPECT_GT(right["image_scale"]["mm_per_px"].get<double>(), 0.0);
+  // The body's elbow and shoulders give every fitted frame its wrist angles
+  // (docs/fitting.md, "Orientation from the arm": 3 of 145 clamped).
+  ASSERT_TRUE(right["summary"].contains("arm"));
+  EXPECT_EQ(right["summary"]["arm"]["frames"].get<std::size_t>(), fitted);
+  EXPECT_LT(right["summary"]["arm"]["clamped"].get<std::size_t>(), fitted / 10);
+  for (const nlohmann::json& f : right["frames"])
+    if (f.contains("handshape")) {
+      ASSERT_TRUE(f.contains("arm"));
+      EXPECT_EQ(f["arm"]["signer_frame"], "shoulders");
+    }
 
   // --hand left asks for the hand that is never seen: an error, nothing written.
   const auto left = runCommand(kCli + " fit " + shellQuote(pose) + " --hand left -o " +

@@ -302,6 +302,47 @@ TEST(LandmarksWrite, EnvelopeKeepsMissingPointsConfidenceAndFps) {
   EXPECT_FALSE(back.value().frames[2].handPresent());
 }
 
+TEST(LandmarksWrite, EnvelopeKeepsTheArmPoints) {
+  LandmarkSequence seq = modelSequence();
+  ArmLandmarks arm;
+  arm.elbow.position = Vec3(0.01, -0.25, 0.03);  // metres, as the hand's
+  arm.elbow.confidence = 1;
+  arm.shoulder.position = Vec3(0.015, -0.4, -0.26);
+  arm.shoulder.confidence = 0.5;
+  seq.frames[1].arm = arm;
+  Result<json> j = landmarksToJson(seq, {.shape = LandmarkShape::Envelope});
+  ASSERT_TRUE(j.ok()) << j.error();
+  ASSERT_TRUE(j.value().contains("arm"));
+  EXPECT_TRUE(j.value()["arm"][0].is_null());
+  EXPECT_FALSE(j.value()["arm"][1].contains("other_shoulder"));
+  Result<LandmarkSequence> back = parseLandmarks(j.value().dump());
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_FALSE(back.value().frames[0].arm.has_value());
+  ASSERT_TRUE(back.value().frames[1].arm.has_value());
+  const ArmLandmarks& b = *back.value().frames[1].arm;
+  EXPECT_EQ(b.elbow.position, arm.elbow.position);
+  EXPECT_EQ(b.elbow.confidence, 1.0);
+  EXPECT_EQ(b.shoulder.position, arm.shoulder.position);
+  EXPECT_EQ(b.shoulder.confidence, 0.5);
+  EXPECT_FALSE(b.other_shoulder.present());
+  // Metres to millimetres: the arm scales with the hand.
+  const LandmarkSequence mm = convertUnits(back.value(), LandmarkUnits::ModelMillimetres);
+  EXPECT_NEAR(mm.frames[1].arm->elbow.position.y(), -250.0, 1e-9);
+  // Without arm points the envelope has no "arm".
+  Result<json> plain = landmarksToJson(modelSequence(), {.shape = LandmarkShape::Envelope});
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain.value().contains("arm"));
+  // Errors name the frame and the point.
+  json bad = j.value();
+  bad["arm"][1]["elbow"] = json::array({1, 2});
+  Result<LandmarkSequence> short_point = parseLandmarks(bad.dump());
+  ASSERT_FALSE(short_point.ok());
+  EXPECT_NE(short_point.error().find("arm, frame 1, elbow"), std::string::npos)
+      << short_point.error();
+  bad["arm"] = json::array({nullptr});
+  EXPECT_FALSE(parseLandmarks(bad.dump()).ok());
+}
+
 TEST(LandmarksWrite, PixelsCannotBeWrittenAsMediaPipeResults) {
   LandmarkSequence seq = modelSequence();
   seq.units = LandmarkUnits::ImagePixels;

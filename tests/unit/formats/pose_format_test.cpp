@@ -9,6 +9,7 @@
 
 #include "support/external_data.h"
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdint>
 #include <cstring>
@@ -43,11 +44,12 @@ struct Writer {
 
 // A header with one hand component of 21 points ("XYZC") named `name`, and a
 // 2-point "BODY" component before it so that offsets matter.
-void header(Writer& w, float version, const std::string& name) {
+void header(Writer& w, float version, const std::string& name, const std::string& body = "BODY",
+            const std::array<std::string, 2>& body_points = {"A", "B"}) {
   w.put(version).put<std::uint16_t>(1000).put<std::uint16_t>(800).put<std::uint16_t>(0);
   w.put<std::uint16_t>(2);
-  w.str("BODY").str("XYZC").put<std::uint16_t>(2).put<std::uint16_t>(1).put<std::uint16_t>(0);
-  w.str("A").str("B").put<std::uint16_t>(0).put<std::uint16_t>(1);
+  w.str(body).str("XYZC").put<std::uint16_t>(2).put<std::uint16_t>(1).put<std::uint16_t>(0);
+  w.str(body_points[0]).str(body_points[1]).put<std::uint16_t>(0).put<std::uint16_t>(1);
   w.str(name).str("XYZC").put<std::uint16_t>(21).put<std::uint16_t>(0).put<std::uint16_t>(1);
   for (int i = 0; i < 21; ++i) w.str("P" + std::to_string(i));
   w.put<std::uint16_t>(255).put<std::uint16_t>(0).put<std::uint16_t>(0);
@@ -63,9 +65,11 @@ float conf(std::size_t f, std::size_t p) { return (f == 1 && p == 2 + 3) ? 0.0f 
 
 // Versions 0.1 and 0.2: coordinates of all frames, then confidences.
 std::string poseFile(float version, std::size_t frames,
-                     const std::string& hand = "RIGHT_HAND_LANDMARKS") {
+                     const std::string& hand = "RIGHT_HAND_LANDMARKS",
+                     const std::string& body = "BODY",
+                     const std::array<std::string, 2>& body_points = {"A", "B"}) {
   Writer w;
-  header(w, version, hand);
+  header(w, version, hand, body, body_points);
   if (version < 0.15f) {
     w.put<std::uint16_t>(25).put(static_cast<std::uint16_t>(frames));
   } else {
@@ -167,6 +171,53 @@ TEST(PoseFormat, HandLandmarksTakeConfidenceAsWeightAndScaleZByTheWidth) {
   Result<LandmarkSequence> left = poseHandLandmarks(f.value(), Side::Left);
   ASSERT_FALSE(left.ok());
   EXPECT_NE(left.error().find("no left hand component"), std::string::npos) << left.error();
+}
+
+TEST(PoseFormat, ArmPointsAreFoundByNameAndPlacedAtTheHandsWrist) {
+  // The body component names its points in another order than MediaPipe's
+  // 33: the reader looks them up by name.
+  const std::string bytes =
+      poseFile(0.2f, 2, "RIGHT_HAND_LANDMARKS", "POSE_LANDMARKS", {"RIGHT_ELBOW", "RIGHT_WRIST"});
+  Result<PoseFile> f = parsePoseFile(bytes);
+  ASSERT_TRUE(f.ok()) << f.error();
+  PoseHandOptions stored;
+  stored.arm_depth = PoseHandOptions::ArmDepth::Stored;
+  Result<LandmarkSequence> hand = poseHandLandmarks(f.value(), Side::Right, stored);
+  ASSERT_TRUE(hand.ok()) << hand.error();
+  for (std::size_t fr = 0; fr < 2; ++fr) {
+    const LandmarkFrame& lf = hand.value().frames[fr];
+    ASSERT_TRUE(lf.arm.has_value());
+    EXPECT_FALSE(lf.arm->shoulder.present());  // not in the component
+    EXPECT_FALSE(lf.arm->other_shoulder.present());
+    ASSERT_TRUE(lf.arm->elbow.present());
+    EXPECT_DOUBLE_EQ(lf.arm->elbow.confidence, 0.75);
+    // The elbow's offset from the body's wrist (point 1), at the hand's
+    // wrist landmark; z times the width.
+    auto v = [&](std::size_t point, std::size_t dim) {
+      return static_cast<double>(value(fr, point, dim));
+    };
+    const Vec3 offset(v(0, 0) - v(1, 0), v(0, 1) - v(1, 1), 1000.0 * (v(0, 2) - v(1, 2)));
+    EXPECT_LT((lf.arm->elbow.position - lf.points[0] - offset).norm(), 1e-6);
+  }
+  // The default depth: the elbow a forearm's length behind the wrist.
+  Result<LandmarkSequence> lengths = poseHandLandmarks(f.value(), Side::Right);
+  ASSERT_TRUE(lengths.ok());
+  const LandmarkFrame& l0 = lengths.value().frames[0];
+  const double palm = (l0.points[9] - l0.points[0]).norm();  // both frames alike
+  const Vec3 forearm = l0.arm->elbow.position - l0.points[0];
+  EXPECT_NEAR(forearm.norm(), PoseHandOptions{}.forearm_per_palm * palm, 1e-6);
+  EXPECT_GT(forearm.z(), 0);  // farther from the camera than the wrist
+  // Without the option, or without a body component, no arm.
+  PoseHandOptions none;
+  none.arm = false;
+  EXPECT_FALSE(poseHandLandmarks(f.value(), Side::Right, none).value().frames[0].arm);
+  Result<PoseFile> plain = parsePoseFile(poseFile(0.2f, 2));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(poseHandLandmarks(plain.value(), Side::Right).value().frames[0].arm);
+  // A millimetre scale scales the arm with the hand.
+  const LandmarkSequence mm = scaledToWorldMetres(lengths.value(), 2.0);
+  EXPECT_NEAR((mm.frames[0].arm->elbow.position - mm.frames[0].points[0]).norm(),
+              0.002 * forearm.norm(), 1e-9);
 }
 
 TEST(PoseFormat, ImageScaleSetsTheMedianPalmLength) {
@@ -311,6 +362,14 @@ TEST(PoseFormat, SharedMediaPipeHolisticFilesReadAsVersion01) {
     }
     EXPECT_EQ(left_frames, 0u) << name;
     EXPECT_GT(right_frames, f.value().frames / 2) << name;
+    // POSE_LANDMARKS holds both shoulders, elbows and wrists (8 points, by
+    // name): every frame with the hand has its arm.
+    std::size_t arms = 0;
+    for (const LandmarkFrame& lf : right.value().frames)
+      if (lf.handPresent() && lf.arm && lf.arm->elbow.present() && lf.arm->shoulder.present() &&
+          lf.arm->other_shoulder.present())
+        ++arms;
+    EXPECT_EQ(arms, right_frames) << name;
   }
 }
 
