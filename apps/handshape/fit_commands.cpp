@@ -27,7 +27,7 @@ std::string displayName(const std::string& path) { return path == "-" ? "<stdin>
 constexpr std::size_t kMaxShapesFileBytes = 16 * kMiB;
 
 // Landmark frames in mm with weights: a present point weighs its confidence.
-std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence) {
+std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence, bool use_arm) {
   const double to_mm = sequence.units == LandmarkUnits::WorldMetres ? 1000.0 : 1.0;
   std::vector<ObservedLandmarks> out;
   out.reserve(sequence.frames.size());
@@ -37,7 +37,7 @@ std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence) {
       o.weights[i] = f.present[i] ? std::clamp(f.confidence[i], 0.0, 1.0) : 0.0;
       o.positions_mm[i] = f.present[i] ? Vec3(to_mm * f.points[i]) : Vec3::Zero();
     }
-    if (f.arm && f.arm->any()) {
+    if (use_arm && f.arm && f.arm->any()) {
       ObservedArm arm;
       for (const auto& [from, to] :
            {std::pair<const ArmPoint*, ObservedArmPoint*>{&f.arm->elbow, &arm.elbow},
@@ -215,7 +215,7 @@ nlohmann::json fitDocument(const LandmarkSequence& sequence, const FitSettings& 
                            const std::vector<NamedHandshape>& shapes, std::optional<Side> side,
                            std::string& summary_line) {
   const HandModel& model = HandModel::standard();
-  const std::vector<ObservedLandmarks> frames = observations(sequence);
+  const std::vector<ObservedLandmarks> frames = observations(sequence, settings.use_arm);
   // The model's own millimetres are joint centres; everything else a reader
   // gives is MediaPipe's skeleton (docs/fitting.md, "Landmark conventions").
   FitOptions options =

@@ -30,6 +30,11 @@ struct FitSettings {
   /// distinct handshapes (entries sharing another's handshape left out).
   std::string shapes;
   int nearest_count = 3;  ///< candidates listed per frame
+  /// Read the arm points the input gives (elbow, shoulders: .pose body
+  /// components, the envelope's "arm") into wrist angles and an orientation
+  /// per frame (docs/fitting.md, "Orientation from the arm"). false: the hand
+  /// alone, as without arm points.
+  bool use_arm = true;
   /// Progress bar on standard error: only when it is a terminal and the input
   /// has at least this many frames.
   std::size_t progress_min_frames = 50;

@@ -236,6 +236,8 @@ int run(int argc, char** argv) {
   fit_cmd->add_option("--nearest", fit.nearest_count, "candidates listed per frame")
       ->default_val(3)
       ->check(CLI::Range(1, 100));
+  fit_cmd->add_flag("!--no-arm", fit.use_arm,
+                    "ignore the arm points (elbow, shoulders): no wrist angles, H read as U");
   fit_cmd->add_flag("--compact", fit.output_format.compact, "write one-line JSON");
 
   // `handshape studio` (studio_commands.h).

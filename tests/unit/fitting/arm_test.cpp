@@ -325,14 +325,28 @@ TEST(Fitter, RealPoseFilesGiveWristAnglesWithinTheAnatomicalRanges) {
   const double palm_mm = (rest.landmarks[9] - rest.landmarks[0]).norm();
   std::printf("model palm %.1f mm = %.3f hand lengths\n", palm_mm, palm_mm / model().handLength());
   using Depth = PoseHandOptions::ArmDepth;
-  for (const Depth depth : {Depth::Lengths, Depth::Stored})
+  // The default reading (asserted), the arm's proportions 20% shorter and
+  // longer, and MediaPipe Pose's own z (for the record).
+  struct Reading {
+    const char* name;
+    Depth depth;
+    double proportion;
+  };
+  const std::vector<Reading> readings = {{"lengths", Depth::Lengths, 1.0},
+                                         {"lengths x0.8", Depth::Lengths, 0.8},
+                                         {"lengths x1.2", Depth::Lengths, 1.2},
+                                         {"stored", Depth::Stored, 1.0}};
+  for (const Reading& reading : readings)
     for (const char* file_name : {"mediapipe.pose", "mediapipe_long.pose"}) {
+      const Depth depth = reading.depth;
       SCOPED_TRACE(file_name);
       const Result<PoseFile> file = readPoseFile(
           testing::externalFile(HANDSHAPE_EXTERNAL_DIR, std::string("pose-format/") + file_name));
       ASSERT_TRUE(file.ok()) << file.error();
       PoseHandOptions read;
       read.arm_depth = depth;
+      read.forearm_per_palm *= reading.proportion;
+      read.upper_arm_per_palm *= reading.proportion;
       const Result<LandmarkSequence> hand = poseHandLandmarks(file.value(), Side::Right, read);
       ASSERT_TRUE(hand.ok()) << hand.error();
       const Result<ImageHandScale> scale = imageHandScale(hand.value(), palm_mm);
@@ -385,10 +399,10 @@ TEST(Fitter, RealPoseFilesGiveWristAnglesWithinTheAnatomicalRanges) {
           "frame "
           "from the shoulders in %zu, rotation known in %zu; median flexion %.1f, deviation %.1f, "
           "forearm rotation %.1f degrees\n",
-          depth == Depth::Lengths ? "lengths" : "stored", file_name, arms, clamped, 100.0 * within,
+          reading.name, file_name, arms, clamped, 100.0 * within,
           shoulders, rotation_known, medianOf(flexion), medianOf(deviation), medianOf(rotation));
-      // The stored depth is MediaPipe Pose's, measured only for the record.
-      if (depth == Depth::Lengths) {
+      // The other readings are measured only for the record.
+      if (depth == Depth::Lengths && reading.proportion == 1.0) {
         EXPECT_GE(within, kMinShareWithinLimits);
       }
     }
