@@ -7,6 +7,7 @@
 #include "handshape/library/distance.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace handshape {
@@ -49,6 +50,13 @@ double orientationAngleDeg(const HandOrientation& a, const HandOrientation& b) {
   const Mat3 relative = a.signerFromPalm().transpose() * b.signerFromPalm();
   const double c = std::clamp((relative.trace() - 1.0) / 2.0, -1.0, 1.0);
   return std::acos(c) / kDegToRad;
+}
+
+double orientationDistanceDeg(const HandOrientation& a, const HandOrientation& b) {
+  auto angle = [](const Vec3& u, const Vec3& v) {
+    return std::acos(std::clamp(u.normalized().dot(v.normalized()), -1.0, 1.0)) / kDegToRad;
+  };
+  return angle(a.fingers, b.fingers) + kPalmWeight * angle(a.palm, b.palm);
 }
 
 HandshapeMatcher::HandshapeMatcher(const HandModel& model,
@@ -109,7 +117,7 @@ std::vector<HandshapeMatch> HandshapeMatcher::rank(const HandshapeControls& cont
       // points the other way (controls/orientation.h, mirroredOrientation).
       const HandOrientation candidate =
           side == Side::Left ? mirroredOrientation(orientations_[i]) : orientations_[i];
-      angle[i] = orientationAngleDeg(*orientation, candidate);
+      angle[i] = orientationDistanceDeg(*orientation, candidate);
       std::size_t& b = best[group_[i]];
       if (b == n || *angle[i] < *angle[b]) b = i;
     }

@@ -54,8 +54,8 @@ struct HandshapeMatch {
   std::string name;
   double distance_mm = 0;  ///< handshapeDistance(...).mean_mm to the query (library/distance.h)
   /// With an orientation given and a candidate that shares its controls with
-  /// an oriented one: the rotation angle between the frame's orientation and
-  /// the candidate's, degrees (nearestWithOrientation).
+  /// an oriented one: orientationDistanceDeg between the frame's orientation
+  /// and the candidate's, degrees.
   std::optional<double> orientation_deg{};
 };
 
@@ -64,6 +64,20 @@ struct HandshapeMatch {
 /// and palm directions, 180 between U (fingers up, palm forward) and H
 /// (fingers left, palm back).
 double orientationAngleDeg(const HandOrientation& a, const HandOrientation& b);
+
+/// How far apart two orientations are for telling H from U, degrees: the
+/// angle between their finger directions plus `kPalmWeight` times the angle
+/// between their palm directions. The letters that an orientation tells
+/// apart differ by where the fingers point (H left, P down-forward, Q
+/// forward, against U's, K's and G's up: 90° or more; docs/handshapes.md),
+/// while the palm's facing varies between signers (a U shown with the palm
+/// toward the signer is still a U). A quarter keeps the palm's share (at
+/// most 45°) below those 90°, so the palm only decides between fingers
+/// about equally far from both. With the whole rotation
+/// (orientationAngleDeg), or a palm weighing half, such a U is as near or
+/// nearer to H, whose palm faces back. docs/fitting.md, "Nearest handshape".
+inline constexpr double kPalmWeight = 0.25;
+double orientationDistanceDeg(const HandOrientation& a, const HandOrientation& b);
 
 /// Reads a list of named handshapes: either a JSON array of "handshape/1"
 /// objects or an object whose "handshapes" member is one. Each needs a
@@ -92,7 +106,7 @@ class HandshapeMatcher {
   /// known (fitting/arm.h), of a `side` hand: candidates with equal controls
   /// of which at least one has an orientation (U and H, K and P, G and Q)
   /// form a group, and only the member whose orientation is nearest to the
-  /// frame's (orientationAngleDeg; a member without one counts as the
+  /// frame's (orientationDistanceDeg; a member without one counts as the
   /// citation orientation; a left hand compares with the mirrored
   /// orientations) is ranked, at the group's distance. Every other
   /// candidate is ranked as by nearest(). docs/fitting.md, "Nearest handshape".

@@ -300,6 +300,20 @@ TEST(HandshapeMatcher, OrientationPicksWithinAGroupAndLeavesOthersAlone) {
   // back (docs/handshapes.md), a half turn about the up-left diagonal.
   EXPECT_NEAR(orientationAngleDeg(HandOrientation{}, h), 180.0, 1e-6);
   EXPECT_EQ(orientationAngleDeg(h, h), 0.0);
+  // The distance the reading uses: fingers 90° apart, palms 180°.
+  EXPECT_NEAR(orientationDistanceDeg(HandOrientation{}, h), 90.0 + kPalmWeight * 180.0, 1e-6);
+  // A U with the palm toward the signer (fingers up, palm back) is still U:
+  // its fingers are 90° from H's, its palm 180° from U's (a quarter: 45°).
+  HandOrientation u_back;
+  u_back.palm = -Vec3::UnitZ();
+  EXPECT_LT(orientationDistanceDeg(u_back, HandOrientation{}), orientationDistanceDeg(u_back, h));
+  EXPECT_GT(orientationAngleDeg(u_back, HandOrientation{}), orientationAngleDeg(u_back, h));
+  const HandshapeControls u = entry("u").handshape.controls;
+  EXPECT_EQ(matcher.nearest(u, 1, u_back, Side::Right)[0].name, "u");
+  EXPECT_EQ(matcher.nearest(u, 1, h, Side::Right)[0].name, "h");
+  // A left hand's H points to the signer's right.
+  EXPECT_EQ(matcher.nearest(u, 1, mirroredOrientation(h), Side::Left)[0].name, "h");
+  EXPECT_EQ(matcher.nearest(u, 1, u_back, Side::Left)[0].name, "u");
 }
 
 // The real .pose files (MediaPipe Holistic, right hand): with the arm the
@@ -399,8 +413,8 @@ TEST(Fitter, RealPoseFilesGiveWristAnglesWithinTheAnatomicalRanges) {
           "frame "
           "from the shoulders in %zu, rotation known in %zu; median flexion %.1f, deviation %.1f, "
           "forearm rotation %.1f degrees\n",
-          reading.name, file_name, arms, clamped, 100.0 * within,
-          shoulders, rotation_known, medianOf(flexion), medianOf(deviation), medianOf(rotation));
+          reading.name, file_name, arms, clamped, 100.0 * within, shoulders, rotation_known,
+          medianOf(flexion), medianOf(deviation), medianOf(rotation));
       // The other readings are measured only for the record.
       if (depth == Depth::Lengths && reading.proportion == 1.0) {
         EXPECT_GE(within, kMinShareWithinLimits);
