@@ -284,6 +284,44 @@ TEST(Fitter, TheArmGivesTheWristAndTellsHFromUAndPFromK) {
   }
 }
 
+// With σ = 5 mm of noise on every hand landmark (the noisy set of
+// docs/fitting.md, "Measured") and an exact arm, the wrist angles inherit the
+// fitted palm's rotation error. Bounds on the 95th percentile of the error
+// over every angle, degrees, and on the median (measured: docs/fitting.md,
+// "Orientation from the arm").
+constexpr double kNoisyWristP95Deg = 8.0;
+constexpr double kNoisyWristMedianDeg = 3.0;
+
+TEST(Fitter, NoisyLandmarksGiveTheWristAnglesWithinAFewDegrees) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> flex(-40, 40), dev(-20, 15), rot(-60, 60);
+  const std::vector<NamedHandshape> shapes = testing::libraryHandshapes();
+  const Fitter fitter(model(), FitOptions{});
+  std::vector<double> errors;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    testing::SyntheticHand h = testing::syntheticHand(model(), shapes[i].controls, rng);
+    WristAngles w;
+    w.flexion = flex(rng);
+    w.deviation = dev(rng);
+    w.forearm_rotation = rot(rng);
+    ObservedLandmarks o = testing::observe(h, 5.0, rng);
+    o.arm = armFor(h.root, Side::Right, w, 90, signerFromCamera());
+    const HandFit fit = fitter.fit(o);
+    ASSERT_TRUE(fit.arm.has_value());
+    ASSERT_TRUE(fit.arm->forearm_rotation_known);
+    errors.push_back(std::abs(fit.arm->unclamped.flexion - w.flexion));
+    errors.push_back(std::abs(fit.arm->unclamped.deviation - w.deviation));
+    errors.push_back(std::abs(fit.arm->unclamped.forearm_rotation - w.forearm_rotation));
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  const double p95 = errors[errors.size() * 95 / 100];
+  std::printf("wrist angles, sigma 5 mm: median error %.2f, p95 %.2f, max %.2f degrees (%zu)\n",
+              median, p95, errors.back(), errors.size());
+  EXPECT_LT(median, kNoisyWristMedianDeg);
+  EXPECT_LT(p95, kNoisyWristP95Deg);
+}
+
 TEST(HandshapeMatcher, OrientationPicksWithinAGroupAndLeavesOthersAlone) {
   const std::vector<NamedHandshape> shapes = candidatesWithOrientations();
   const HandshapeMatcher matcher(model(), shapes);
