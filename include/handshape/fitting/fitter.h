@@ -9,6 +9,11 @@
 //   HandFit first = fitter.fit(frame0);              // cold start
 //   HandFit next = fitter.fit(frame1, &first);       // warm start
 //
+// With arm points (ObservedLandmarks::arm, an elbow present) a fit also
+// reads the wrist's angles and the hand's orientation in the signer's space
+// off the fitted palm frame (fitting/arm.h; docs/fitting.md, "Orientation
+// from the arm"); the hand's own fit does not change.
+//
 // A fit never fails silently: every HandFit carries a FitReport saying why the
 // solver stopped, how far it got and how well each landmark is explained.
 
