@@ -12,6 +12,9 @@
 //
 // --words: `subset` (default) the first kSubsetWords of words.txt, the test's
 // run; `all` the whole list; a number, the first N; or a comma list.
+// --reuse 1: read MediaPipe's results of an earlier run from --out instead of
+// running it again, for the words whose mid-hold poses have not changed (to
+// redo the fit and the report after a change of the fitter).
 //
 // A letter is counted as
 //   detected   MediaPipe found a hand in its image;
@@ -64,7 +67,7 @@ const kKnownConfusions = [
 ];
 
 function parseArgs(argv) {
-  const a = { size: 512, chromium: '/usr/bin/chromium', report: '', words: 'subset',
+  const a = { size: 512, chromium: '/usr/bin/chromium', report: '', words: 'subset', reuse: '',
               list: path.join(here, 'words.txt') };
   for (let i = 2; i < argv.length; i += 2) {
     const k = argv[i].replace(/^--/, ''), v = argv[i + 1];
@@ -246,13 +249,13 @@ function writeAtomic(file, text) {
 
 function formatReport(perLetter, totals, meta) {
   const lines = [];
-  lines.push('| letter | spelled | detected | exact | partner (read as) | wrong (read as) |');
-  lines.push('|---|---|---|---|---|---|');
+  lines.push('| letter | spelled | detected | exact | partner (read as) | wrong (read as) | in the 3 nearest |');
+  lines.push('|---|---|---|---|---|---|---|');
   const fmt = (m) => [...m.entries()].sort((a, b) => b[1] - a[1]).map(([k, n]) => `${k} ${n}`).join(', ');
   for (const [ch, r] of [...perLetter.entries()].sort()) {
     const partner = r.partner ? `${r.partner} (${fmt(r.partnerAs)})` : '0';
     const wrong = r.wrong ? `${r.wrong} (${fmt(r.wrongAs)})` : '0';
-    lines.push(`| ${ch.toUpperCase()} | ${r.spelled} | ${r.detected} | ${r.exact} | ${partner} | ${wrong} |`);
+    lines.push(`| ${ch.toUpperCase()} | ${r.spelled} | ${r.detected} | ${r.exact} | ${partner} | ${wrong} | ${r.top3} |`);
   }
   lines.push('');
   const pct = (n) => `${(100 * n / totals.spelled).toFixed(1)}%`;
@@ -260,7 +263,8 @@ function formatReport(perLetter, totals, meta) {
              `recovered ${totals.exact + totals.partner} (${pct(totals.exact + totals.partner)}): ` +
              `${totals.exact} exactly (${pct(totals.exact)}), ${totals.partner} as a same-handshape partner; ` +
              `${totals.wrong} wrong, of which ${totals.undetected} not detected and ${totals.unfitted} detected but not fitted. ` +
-             `Of the detected letters, ${totals.detected ? (100 * (totals.exact + totals.partner) / totals.detected).toFixed(1) : '-'}% recovered.`);
+             `Of the detected letters, ${totals.detected ? (100 * (totals.exact + totals.partner) / totals.detected).toFixed(1) : '-'}% recovered. ` +
+             `The letter (or a partner) is among the fit's 3 nearest handshapes for ${totals.top3} (${pct(totals.top3)}).`);
   lines.push('');
   lines.push(`Words from tests/mediapipe/words.txt (${meta.wordsArg}); images ${meta.size}x${meta.size}, signer's view; ` +
              `MediaPipe Hands ${meta.mediapipe} (modelComplexity 1; a word is one video, an empty frame before it) in ${meta.browser}; ` +
@@ -284,6 +288,11 @@ async function renderWord(args, word) {
                    interpolation: seq.interpolation,
                    keys: mids.map((m, i) => ({ time: i, handshape: m.key.handshape })) };
   const stillsFile = path.join(dir, 'mid_holds.json');
+  // --reuse: MediaPipe's results of an earlier run, read again (the fit and
+  // the tally are redone), when they are there for this word's mid-holds.
+  if (args.reuse && fs.existsSync(path.join(dir, 'mediapipe.json')) && fs.existsSync(stillsFile) &&
+      fs.readFileSync(stillsFile, 'utf8') === JSON.stringify(stills))
+    return { word, dir, letters, mids, reused: true };
   writeAtomic(stillsFile, JSON.stringify(stills));
   for (const f of fs.readdirSync(dir)) if (/^frame_\d+\.png$/.test(f)) fs.rmSync(path.join(dir, f));
   await execFileAsync(args.cli, ['render', '--sequence', stillsFile, '--fps', '1', '--no-caption',
@@ -315,10 +324,12 @@ async function main() {
   }
 
   const perLetter = new Map();
-  const totals = { spelled: 0, detected: 0, exact: 0, partner: 0, wrong: 0, undetected: 0, unfitted: 0 };
+  const totals = { spelled: 0, detected: 0, exact: 0, partner: 0, wrong: 0, undetected: 0, unfitted: 0,
+                   top3: 0 };
   const confusions = new Set();
   const wordLines = [];
   let wordsDone = 0;
+  let reusedWords = 0;
   let browserVersion = '?';
 
   // Fit one word's detections and tally each letter's nearest handshape.
@@ -336,7 +347,7 @@ async function main() {
       const ch = letter.ch;
       const id = letterId(args.cli, lib, ch, idCache);
       if (!perLetter.has(ch))
-        perLetter.set(ch, { spelled: 0, detected: 0, exact: 0, partner: 0, wrong: 0,
+        perLetter.set(ch, { spelled: 0, detected: 0, exact: 0, partner: 0, wrong: 0, top3: 0,
                             partnerAs: new Map(), wrongAs: new Map() });
       const row = perLetter.get(ch);
       ++row.spelled;
@@ -354,6 +365,12 @@ async function main() {
       // handshape (a digit's entry is matched the same way).
       const own = lib.classOf.has(id) ? id : null;
       const sameShape = own ? lib.members(own) : [];
+      // Among the fit's three nearest (`--nearest 3`), as itself or a partner.
+      const ranked = (frame?.nearest ?? []).slice(0, 3).map((n) => lib.idOfName.get(n.name) ?? n.name);
+      if (ranked.some((n) => n === own || sameShape.includes(n))) {
+        ++row.top3;
+        ++totals.top3;
+      }
       if (nearest && nearest === own) {
         ++row.exact;
         ++totals.exact;
@@ -380,7 +397,7 @@ async function main() {
 
   const writeReport = () => {
     const meta = { words: wordsDone, wordsArg: args.words, size: args.size, mediapipe: mpVersion,
-                   browser: browserVersion, seconds: (Date.now() - started) / 1000,
+                   browser: browserVersion + (reusedWords ? ` (results of ${reusedWords} words reused from an earlier run)` : ''), seconds: (Date.now() - started) / 1000,
                    machine: `${os.cpus().length} cores (${cpu.trim()}), load average ${os.loadavg()[0].toFixed(1)} at the end` };
     const report = (wordsDone < words.length ? `Partial: ${wordsDone} of ${words.length} words.\n\n` : '') +
                    formatReport(perLetter, totals, meta);
@@ -399,8 +416,8 @@ async function main() {
   const server = await serve(args.out);
   const port = server.address().port;
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-chromium-'));
-  let context;
-  try {
+  let context = null, page = null;
+  const openPage = async () => {
     context = await chromium.launchPersistentContext(profile, {
       executablePath: args.chromium,
       headless: true,
@@ -409,7 +426,7 @@ async function main() {
              '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
     });
     browserVersion = `Chromium ${context.browser()?.version() ?? ''}`.trim();
-    const page = context.pages()[0] ?? (await context.newPage());
+    page = context.pages()[0] ?? (await context.newPage());
     await page.route('**/*', (route) => {
       const u = new URL(route.request().url());
       return u.hostname === '127.0.0.1' ? route.continue() : route.abort();
@@ -417,8 +434,20 @@ async function main() {
     page.on('pageerror', (e) => console.error('page error:', e.message));
     await page.goto(`http://127.0.0.1:${port}/`);
     await page.evaluate(() => setup());
+  };
+  try {
     for (const pending of rendered) {
       const it = await pending;
+      const mpFile = path.join(it.dir, 'mediapipe.json');
+      if (it.reused) {
+        it.results = JSON.parse(fs.readFileSync(mpFile, 'utf8'));
+        if (it.results.length !== it.letters.length)
+          throw new Error(`${mpFile}: ${it.results.length} results for ${it.letters.length} letters; run without --reuse`);
+        tally(it);
+        ++reusedWords;
+        continue;
+      }
+      if (!page) await openPage();
       it.results = [];
       // A word is one video: an empty frame before its first letter (so
       // nothing is tracked from the previous word), then its letters in
@@ -427,7 +456,7 @@ async function main() {
       await page.evaluate(() => reset());
       for (const f of it.frames)
         it.results.push(await page.evaluate((u) => detect(u), `/img/${path.basename(it.dir)}/${f}`));
-      writeAtomic(path.join(it.dir, 'mediapipe.json'), JSON.stringify(it.results));
+      writeAtomic(mpFile, JSON.stringify(it.results));
       tally(it);
       if (args.report) writeReport();
       if (process.env.HANDSHAPE_MP_VERBOSE)
@@ -446,14 +475,14 @@ async function main() {
   const failures = [];
   const share = (totals.exact + totals.partner) / totals.spelled;
   if (!(share >= kFloorRecoveredShare))
-    failures.push(`recovered ${(100 * share).toFixed(1)}% < ${100 * kFloorRecoveredShare}%`);
+    failures.push(`recovered ${(100 * share).toFixed(1)}% < ${(100 * kFloorRecoveredShare).toFixed(1)}%`);
   const fresh = [...confusions].filter((c) => !kKnownConfusions.includes(c)).sort();
   if (fresh.length) failures.push(`confusions not in kKnownConfusions: ${fresh.join(', ')}`);
   if (failures.length) {
     console.log('\nFAILED: ' + failures.join('; '));
     process.exit(1);
   }
-  console.log(`\nPASSED: recovered ${(100 * share).toFixed(1)}% >= ${100 * kFloorRecoveredShare}%, ` +
+  console.log(`\nPASSED: recovered ${(100 * share).toFixed(1)}% >= ${(100 * kFloorRecoveredShare).toFixed(1)}%, ` +
               'no confusion outside kKnownConfusions.');
 }
 
