@@ -13,7 +13,7 @@ if(TARGET handshape_cli AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set_tests_properties(mediapipe_check PROPERTIES LABELS mediapipe TIMEOUT 900)
   # The fingerspelling round trip (docs/animation.md, "Round trip through
   # MediaPipe"): spell, render, MediaPipe, fit, read back, on the first 8
-  # words of words.txt; about 3 minutes.
+  # words of words.txt; about 2 minutes.
   add_test(NAME spell_round_trip
     COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/spell_round_trip.mjs
       --cli $<TARGET_FILE:handshape_cli>

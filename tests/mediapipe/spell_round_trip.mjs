@@ -51,7 +51,7 @@ const root = path.resolve(here, '..', '..');
 const kMediaPipe = path.join(root, 'node_modules', '@mediapipe', 'hands');
 
 // The test's run: the first words of words.txt (the pangram, 26 letters in
-// 32), about three minutes on a 2-core machine.
+// 32), about two minutes on a 2-core machine (124 s, docs/animation.md).
 const kSubsetWords = 8;
 // Floor of the test: just under what the subset reaches (docs/animation.md,
 // "Round trip through MediaPipe"), less a margin for MediaPipe's flips near
