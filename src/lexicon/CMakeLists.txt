@@ -18,6 +18,8 @@ add_library(handshape_lexicon
   sqlite_util.cpp
 )
 add_library(handshape::lexicon ALIAS handshape_lexicon)
+# handshape::notation: every revision stores its notation (docs/notation.md).
 target_link_libraries(handshape_lexicon PUBLIC handshape::handshape
+                      PRIVATE handshape::notation
                       PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ PkgConfig::SODIUM)
 handshape_set_warnings(handshape_lexicon)

@@ -1,5 +1,8 @@
 #include "handshape/lexicon/lexicon.h"
 
+#include "handshape/model/hand_model.h"
+#include "handshape/notation/notation.h"
+
 #include "lexicon_impl.h"
 #include "lexicon_store.h"
 #include "migrations.h"
@@ -285,7 +288,63 @@ LexiconResult<Revision> lexicon_detail::decodeRevision(const RowView& s, const s
       return corrupt("restored_from", "expected an earlier revision number");
     r.restored_from = static_cast<int>(*from);
   }
+  // Migration 4's notation: text columns, and two 0/1 integers.
+  std::string* notation_text[] = {&r.notation.hamnosys,       &r.notation.sigml,
+                                  &r.notation.base_form,      &r.notation.thumb,
+                                  &r.notation.finger_shape,   &r.notation.selected_fingers,
+                                  &r.notation.flexion,        nullptr,
+                                  &r.notation.thumb_position, nullptr,
+                                  &r.notation.handconfig};
+  bool* notation_flag[] = {nullptr, nullptr,
+                           nullptr, nullptr,
+                           nullptr, nullptr,
+                           nullptr, &r.notation.spread,
+                           nullptr, &r.notation.thumb_contact,
+                           nullptr};
+  for (std::size_t k = 0; k < kNotationColumns.size(); ++k) {
+    const int column = 12 + static_cast<int>(k);
+    if (s.isNull(column)) return corrupt(kNotationColumns[k], "missing (migration 4 computes it)");
+    if (notation_flag[k]) {
+      const std::optional<std::int64_t> v = s.integer(column);
+      if (!v || (*v != 0 && *v != 1)) return corrupt(kNotationColumns[k], "expected 0 or 1");
+      *notation_flag[k] = *v == 1;
+    } else {
+      std::optional<std::string> t = s.text(column);
+      if (!t) return corrupt(kNotationColumns[k], "expected text");
+      if (!isValidUtf8(*t)) return corrupt(kNotationColumns[k], "not valid UTF-8");
+      *notation_text[k] = std::move(*t);
+    }
+  }
   return r;
+}
+
+RevisionNotation revisionNotation(const Handshape& hand) {
+  const Notation n = notate(HandModel::standard(), hand.controls);
+  RevisionNotation out;
+  out.hamnosys = hamNoSysText(n.hamnosys);
+  for (std::string_view symbol : symbols(n.hamnosys)) {
+    if (!out.sigml.empty()) out.sigml += ' ';
+    out.sigml += symbol;
+  }
+  out.base_form = std::string(name(n.hamnosys.base));
+  out.thumb = std::string(name(n.hamnosys.thumb));
+  out.finger_shape = std::string(name(n.hamnosys.fingers));
+  out.selected_fingers = n.asl_lex.selected_fingers;
+  out.flexion = n.asl_lex.flexion;
+  out.spread = n.asl_lex.spread;
+  out.thumb_position = n.asl_lex.thumb_position;
+  out.thumb_contact = n.asl_lex.thumb_contact;
+  out.handconfig = handConfigText(n.handconfig);
+  return out;
+}
+
+std::array<std::string, 11> lexicon_detail::notationValues(const RevisionNotation& n) {
+  return {n.hamnosys,       n.sigml,
+          n.base_form,      n.thumb,
+          n.finger_shape,   n.selected_fingers,
+          n.flexion,        n.spread ? "1" : "0",
+          n.thumb_position, n.thumb_contact ? "1" : "0",
+          n.handconfig};
 }
 
 int Lexicon::schemaVersion() { return lexicon_detail::latestSchemaVersion(); }
@@ -339,8 +398,11 @@ LexiconResult<Revision> writeRevision(
   LexiconStatus status = store.write([&](StoreWriter& w) -> LexiconStatus {
     LexiconResult<Revision> r = work(w);
     if (!r) return r.failure();
-    if (LexiconStatus s = w.insertRevision(r.value())) return s;
-    out = std::move(r).value();
+    Revision revision = std::move(r).value();
+    // The one rule: the stored notation is computed here, from the controls.
+    revision.notation = revisionNotation(revision.content.dominant);
+    if (LexiconStatus s = w.insertRevision(revision)) return s;
+    out = std::move(revision);
     return std::nullopt;
   });
   if (status) return *status;
@@ -469,6 +531,66 @@ LexiconResult<std::vector<NearSign>> Lexicon::findByHandshape(const HandshapeCon
   return near;
 }
 
+namespace {
+
+// The values each notation feature can take: a typo is an error naming
+// them, not an empty result (docs/notation.md, "In the lexicon").
+Status checkFeature(std::string_view field, const std::string& value,
+                    const std::vector<std::string>& known) {
+  if (std::find(known.begin(), known.end(), value) != known.end()) return Ok{};
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  return Error{std::string(field) + ": unknown value '" + value + "' (expected one of " + list +
+               ")"};
+}
+
+std::vector<std::string> baseFormNames() {
+  std::vector<std::string> out;
+  for (int i = 0; i < kBaseFormCount; ++i) out.emplace_back(name(static_cast<BaseForm>(i)));
+  return out;
+}
+
+}  // namespace
+
+LexiconResult<std::vector<Revision>> Lexicon::findByNotation(const NotationQuery& q) const {
+  if (q.limit < 1 || q.limit > 1000) return badInput("limit: expected 1..1000");
+  if (q.offset < 0) return badInput("offset: expected >= 0");
+  std::vector<lexicon_detail::NotationFilter> filters;
+  auto text = [&](const char* field, const char* column, const std::optional<std::string>& value,
+                  const std::vector<std::string>& known) -> Status {
+    if (!value) return Ok{};
+    if (!known.empty())
+      if (Status s = checkFeature(field, *value, known); !s) return s;
+    if (Status s = checkText(field, *value, kMaxGlossBytes); !s) return s;
+    filters.push_back({column, *value});
+    return Ok{};
+  };
+  auto flag = [&](const char* column, const std::optional<bool>& value) {
+    if (value) filters.push_back({column, *value ? "1" : "0"});
+  };
+  std::vector<std::string> thumbs, shapes;
+  for (ThumbModifier t :
+       {ThumbModifier::None, ThumbModifier::Out, ThumbModifier::Across, ThumbModifier::Open})
+    thumbs.emplace_back(name(t));
+  for (int i = 0; i <= static_cast<int>(FingerShape::Closed); ++i)
+    shapes.emplace_back(name(static_cast<FingerShape>(i)));
+  // Selected fingers are any subset in ASL-LEX's letters; not listed.
+  const std::vector<std::string> flexions = {"FullyOpen",   "Bent",    "Flat",   "Curved",
+                                             "FullyClosed", "Stacked", "Crossed"};
+  for (Status s :
+       {text("base_form", "notation_base", q.base_form, baseFormNames()),
+        text("thumb", "notation_thumb", q.thumb, thumbs),
+        text("finger_shape", "notation_finger_shape", q.finger_shape, shapes),
+        text("selected_fingers", "notation_selected", q.selected_fingers, {}),
+        text("flexion", "notation_flexion", q.flexion, flexions),
+        text("thumb_position", "notation_thumb_position", q.thumb_position, {"Open", "Closed"})})
+    if (!s) return badInput(s.error());
+  flag("notation_spread", q.spread);
+  flag("notation_thumb_contact", q.thumb_contact);
+  if (filters.empty()) return badInput("notation search: give at least one feature");
+  return impl_->store->findByNotation(filters, q.include_deleted, q.limit, q.offset);
+}
+
 LexiconResult<std::int64_t> Lexicon::signCount() const { return impl_->store->signCount(); }
 
 LexiconResult<std::vector<SignHistory>> Lexicon::exportAll() const {
@@ -507,6 +629,8 @@ LexiconResult<int> Lexicon::importAll(const std::vector<SignHistory>& signs, Ids
       if (!c) return badInput(at + ": " + c.error());
       Revision copy = r;
       copy.content = std::move(c).value();
+      // An import's notation is recomputed, never trusted (docs/file_formats.md).
+      copy.notation = revisionNotation(copy.content.dominant);
       revisions.push_back(std::move(copy));
     }
     checked.push_back(std::move(revisions));

@@ -68,6 +68,20 @@ std::string ImportProblems::summary() const {
   return s;
 }
 
+json notationToJson(const RevisionNotation& n) {
+  return {{"hamnosys", n.hamnosys},
+          {"sigml", n.sigml},
+          {"base_form", n.base_form},
+          {"thumb", n.thumb},
+          {"finger_shape", n.finger_shape},
+          {"selected_fingers", n.selected_fingers},
+          {"flexion", n.flexion},
+          {"spread", n.spread},
+          {"thumb_position", n.thumb_position},
+          {"thumb_contact", n.thumb_contact},
+          {"handconfig", n.handconfig}};
+}
+
 json revisionToJson(const Revision& r) {
   return {{"sign", r.sign_id},
           {"revision", r.number},
@@ -79,7 +93,9 @@ json revisionToJson(const Revision& r) {
           {"restored_from", r.restored_from ? json(*r.restored_from) : json(nullptr)},
           {"dominant", toJson(r.content.dominant)},
           {"non_dominant", shapeOrNull(r.content.non_dominant)},
-          {"end", shapeOrNull(r.content.end)}};
+          {"end", shapeOrNull(r.content.end)},
+          // Computed from "dominant"; an import recomputes it (docs/file_formats.md).
+          {"notation", notationToJson(r.notation)}};
 }
 
 json lexiconToJson(const std::vector<SignHistory>& signs) {
@@ -240,6 +256,11 @@ constexpr int kFixedColumns = 8;
 // hand, name, the 16 controls, orientation (the handshape/1 block as JSON,
 // empty for the citation form).
 constexpr int kShapeColumns = 3 + kControlCount;
+constexpr const char* kNotationCsvColumns[] = {
+    "notation.hamnosys",      "notation.sigml",        "notation.base_form",
+    "notation.thumb",         "notation.finger_shape", "notation.selected_fingers",
+    "notation.flexion",       "notation.spread",       "notation.thumb_position",
+    "notation.thumb_contact", "notation.handconfig"};
 }  // namespace
 
 const std::vector<std::string>& lexiconCsvColumns() {
@@ -253,6 +274,9 @@ const std::vector<std::string>& lexiconCsvColumns() {
         c.push_back(std::string(prefix) + "." + std::string(name(static_cast<Control>(i))));
       c.push_back(std::string(prefix) + ".orientation");
     }
+    // The dominant hand's notation: exported for reading, ignored on import
+    // (recomputed from the controls; docs/file_formats.md).
+    for (const char* n : kNotationCsvColumns) c.push_back(n);
     return c;
   }();
   return columns;
@@ -334,6 +358,12 @@ std::string lexiconToCsv(const std::vector<SignHistory>& signs) {
           f.push_back(h ? formatNumber(get(h->controls, static_cast<Control>(i))) : "");
         f.push_back(h && h->orientation ? toJson(*h->orientation).dump() : "");
       }
+      const RevisionNotation& n = r.notation;
+      for (const std::string& v :
+           {n.hamnosys, n.sigml, n.base_form, n.thumb, n.finger_shape, n.selected_fingers,
+            n.flexion, std::string(n.spread ? "1" : "0"), n.thumb_position,
+            std::string(n.thumb_contact ? "1" : "0"), n.handconfig})
+        f.push_back(escapeCsvText(v));
       for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + csvField(f[i]);
       out += "\r\n";
     }

@@ -13,6 +13,7 @@
 
 #include "handshape/lexicon/lexicon.h"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -38,11 +39,29 @@ class RowView {
   virtual std::optional<std::string> text(int column) const = 0;
 };
 
-/// The columns every backend selects for a revision, in this order.
+/// The columns every backend selects for a revision, in this order; from
+/// notation_hamnosys on, migration 4's notation (RevisionNotation).
 inline constexpr const char* kRevisionColumns =
     "id, sign_id, number, created_at, transcriber, gloss, notes, deleted, dominant, "
-    "non_dominant, end_shape, restored_from";
-inline constexpr int kRevisionColumnCount = 12;
+    "non_dominant, end_shape, restored_from, notation_hamnosys, notation_sigml, notation_base, "
+    "notation_thumb, notation_finger_shape, notation_selected, notation_flexion, notation_spread, "
+    "notation_thumb_position, notation_thumb_contact, notation_handconfig";
+inline constexpr int kRevisionColumnCount = 23;
+
+/// The notation columns in RevisionNotation's order, and a revision's values
+/// for them as text (booleans "0"/"1"): what insertRevision writes.
+inline constexpr std::array<const char*, 11> kNotationColumns = {
+    "notation_hamnosys",       "notation_sigml",         "notation_base",      "notation_thumb",
+    "notation_finger_shape",   "notation_selected",      "notation_flexion",   "notation_spread",
+    "notation_thumb_position", "notation_thumb_contact", "notation_handconfig"};
+std::array<std::string, 11> notationValues(const RevisionNotation& n);
+
+/// One equality of a notation search: a column of kNotationColumns and the
+/// text it must hold.
+struct NotationFilter {
+  std::string column;
+  std::string value;
+};
 
 /// Decodes and validates one revision row; a broken column is a CorruptRow
 /// error "lexicon <where>: revisions row <id>, column <name>: <what>".
@@ -89,6 +108,9 @@ class LexiconStore {
   virtual LexiconResult<std::vector<Revision>> findByGlossKey(const std::string& key,
                                                               bool include_deleted, int limit,
                                                               int offset) = 0;
+  /// Current revisions whose columns equal every filter's value, by sign id.
+  virtual LexiconResult<std::vector<Revision>> findByNotation(
+      const std::vector<NotationFilter>& filters, bool include_deleted, int limit, int offset) = 0;
   /// Current, not deleted revisions by sign id.
   virtual LexiconResult<std::vector<Revision>> currentSigns() = 0;
   virtual LexiconResult<std::int64_t> signCount() = 0;

@@ -2,8 +2,10 @@
 
 #include "handshape/lexicon/lexicon.h"
 
+#include "lexicon_store.h"
 #include "sqlite_util.h"
 #include <array>
+#include <optional>
 #include <string>
 
 namespace handshape::lexicon_detail {
@@ -11,7 +13,7 @@ namespace {
 
 // Never edit a migration once it has shipped: files in the field are at its
 // version. Add a new one instead.
-constexpr std::array<const char*, 3> kMigrations = {
+constexpr std::array<const char*, 4> kMigrations = {
     // 1: signs and their append-only revisions.
     R"sql(
 CREATE TABLE signs (
@@ -90,6 +92,41 @@ BEGIN SELECT RAISE(ABORT, 'reviews are append-only'); END;
 CREATE TRIGGER users_no_delete BEFORE DELETE ON users
 BEGIN SELECT RAISE(ABORT, 'users are never deleted; disable them'); END;
 )sql",
+    // 4: every revision's notation (docs/notation.md, "In the lexicon"): one
+    // column per feature, so a search by feature is an indexed equality.
+    // Existing revisions get theirs from handshape_notation, the same C++ as
+    // every new write (revisionNotation); the append-only trigger is lifted
+    // for this one backfill, as migration 2 did.
+    R"sql(
+ALTER TABLE revisions ADD COLUMN notation_hamnosys TEXT;
+ALTER TABLE revisions ADD COLUMN notation_sigml TEXT;
+ALTER TABLE revisions ADD COLUMN notation_base TEXT;
+ALTER TABLE revisions ADD COLUMN notation_thumb TEXT;
+ALTER TABLE revisions ADD COLUMN notation_finger_shape TEXT;
+ALTER TABLE revisions ADD COLUMN notation_selected TEXT;
+ALTER TABLE revisions ADD COLUMN notation_flexion TEXT;
+ALTER TABLE revisions ADD COLUMN notation_spread INTEGER CHECK (notation_spread IN (0, 1));
+ALTER TABLE revisions ADD COLUMN notation_thumb_position TEXT;
+ALTER TABLE revisions ADD COLUMN notation_thumb_contact INTEGER CHECK (notation_thumb_contact IN (0, 1));
+ALTER TABLE revisions ADD COLUMN notation_handconfig TEXT;
+DROP TRIGGER revisions_append_only_update;
+UPDATE revisions SET
+  notation_hamnosys = handshape_notation(dominant, 0),
+  notation_sigml = handshape_notation(dominant, 1),
+  notation_base = handshape_notation(dominant, 2),
+  notation_thumb = handshape_notation(dominant, 3),
+  notation_finger_shape = handshape_notation(dominant, 4),
+  notation_selected = handshape_notation(dominant, 5),
+  notation_flexion = handshape_notation(dominant, 6),
+  notation_spread = CAST(handshape_notation(dominant, 7) AS INTEGER),
+  notation_thumb_position = handshape_notation(dominant, 8),
+  notation_thumb_contact = CAST(handshape_notation(dominant, 9) AS INTEGER),
+  notation_handconfig = handshape_notation(dominant, 10);
+CREATE TRIGGER revisions_append_only_update BEFORE UPDATE ON revisions
+BEGIN SELECT RAISE(ABORT, 'revisions are append-only'); END;
+CREATE INDEX revisions_notation_base ON revisions (notation_base);
+CREATE INDEX revisions_notation_selected ON revisions (notation_selected, notation_spread);
+)sql",
 };
 
 void foldFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
@@ -104,6 +141,40 @@ void foldFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
   sqlite3_result_text64(context, folded.data(), folded.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
 }
 
+// handshape_notation(dominant, k): column k of kNotationColumns for a
+// handshape/1 JSON text, NULL when it does not parse (the row then reads as
+// corrupt, as it already did). The UPDATE asks for eleven columns of each
+// row in turn, so the last notation is kept and computed once per row.
+void notationFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
+  if (argc != 2 || sqlite3_value_type(argv[0]) != SQLITE_TEXT) {
+    sqlite3_result_null(context);
+    return;
+  }
+  const std::int64_t k = sqlite3_value_int64(argv[1]);
+  if (k < 0 || k >= static_cast<std::int64_t>(kNotationColumns.size())) {
+    sqlite3_result_error(context, "handshape_notation: no such notation column", -1);
+    return;
+  }
+  const std::string json(reinterpret_cast<const char*>(sqlite3_value_text(argv[0])),
+                         static_cast<std::size_t>(sqlite3_value_bytes(argv[0])));
+  thread_local std::string last_json;
+  thread_local std::optional<std::array<std::string, 11>> last;
+  if (!last || json != last_json) {
+    Result<Handshape> h = parseHandshape(json);
+    last_json = json;
+    if (h)
+      last = notationValues(revisionNotation(h.value()));
+    else
+      last.reset();
+  }
+  if (!last) {
+    sqlite3_result_null(context);
+    return;
+  }
+  const std::string& v = (*last)[static_cast<std::size_t>(k)];
+  sqlite3_result_text64(context, v.data(), v.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
+}
+
 }  // namespace
 
 int latestSchemaVersion() { return static_cast<int>(kMigrations.size()); }
@@ -111,6 +182,8 @@ int latestSchemaVersion() { return static_cast<int>(kMigrations.size()); }
 void registerFunctions(sqlite3* db) {
   sqlite3_create_function(db, "handshape_fold", 1, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr,
                           foldFunction, nullptr, nullptr);
+  sqlite3_create_function(db, "handshape_notation", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr,
+                          notationFunction, nullptr, nullptr);
 }
 
 int userVersion(sqlite3* db) {

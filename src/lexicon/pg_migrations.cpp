@@ -2,6 +2,7 @@
 
 #include "handshape/lexicon/lexicon.h"
 
+#include "lexicon_store.h"
 #include "migrations.h"
 #include "pg_util.h"
 #include <array>
@@ -12,7 +13,7 @@ namespace {
 
 // Never edit a migration once it has shipped: databases in the field are at
 // its version. Add a new one instead, to this list and to SQLite's.
-constexpr std::array<const char*, 3> kPgMigrations = {
+constexpr std::array<const char*, 4> kPgMigrations = {
     // 1: signs and their append-only revisions.
     R"sql(
 CREATE TABLE lexicon_schema (version INTEGER NOT NULL);
@@ -99,6 +100,29 @@ CREATE TRIGGER reviews_append_only_truncate BEFORE TRUNCATE ON reviews
 CREATE TRIGGER users_no_delete BEFORE DELETE ON users
   FOR EACH ROW EXECUTE FUNCTION lexicon_refuse('users are never deleted; disable them');
 )sql",
+    // 4: every revision's notation (docs/notation.md, "In the lexicon"), one
+    // column per feature; backfillNotation computes it for existing rows with
+    // revisionNotation, the same C++ as every new write. The view is
+    // re-created because PostgreSQL expands r.* when a view is made.
+    R"sql(
+ALTER TABLE revisions
+  ADD COLUMN notation_hamnosys TEXT,
+  ADD COLUMN notation_sigml TEXT,
+  ADD COLUMN notation_base TEXT,
+  ADD COLUMN notation_thumb TEXT,
+  ADD COLUMN notation_finger_shape TEXT,
+  ADD COLUMN notation_selected TEXT,
+  ADD COLUMN notation_flexion TEXT,
+  ADD COLUMN notation_spread INTEGER CHECK (notation_spread IN (0, 1)),
+  ADD COLUMN notation_thumb_position TEXT,
+  ADD COLUMN notation_thumb_contact INTEGER CHECK (notation_thumb_contact IN (0, 1)),
+  ADD COLUMN notation_handconfig TEXT;
+CREATE INDEX revisions_notation_base ON revisions (notation_base);
+CREATE INDEX revisions_notation_selected ON revisions (notation_selected, notation_spread);
+CREATE OR REPLACE VIEW current_revisions AS
+  SELECT r.* FROM revisions r
+  WHERE r.number = (SELECT MAX(number) FROM revisions WHERE sign_id = r.sign_id);
+)sql",
 };
 
 // An arbitrary constant: the key of the advisory lock the migrations hold.
@@ -123,6 +147,35 @@ Status backfillGlossKeys(PGconn* conn) {
   PgResult enable =
       pgExec(conn, "ALTER TABLE revisions ENABLE TRIGGER revisions_append_only_update");
   if (!pgOk(enable)) return fail(conn, enable, "migration 2");
+  return Ok{};
+}
+
+// Migration 4's backfill: every existing revision gets the notation of its
+// dominant hand. A row whose handshape does not parse keeps NULLs and reads
+// as corrupt, as it already did.
+Status backfillNotation(PGconn* conn) {
+  PgResult disable =
+      pgExec(conn, "ALTER TABLE revisions DISABLE TRIGGER revisions_append_only_update");
+  if (!pgOk(disable)) return fail(conn, disable, "migration 4");
+  PgResult rows = pgExec(conn, "SELECT id, dominant FROM revisions");
+  if (!pgOk(rows)) return fail(conn, rows, "migration 4");
+  std::string set_sql = "UPDATE revisions SET ";
+  for (std::size_t k = 0; k < kNotationColumns.size(); ++k)
+    set_sql += std::string(k ? ", " : "") + kNotationColumns[k] + " = $" + std::to_string(k + 2) +
+               (k == 7 || k == 9 ? "::integer" : "");
+  set_sql += " WHERE id = $1";
+  for (int i = 0; i < PQntuples(rows.get()); ++i) {
+    Result<Handshape> h = parseHandshape(PQgetvalue(rows.get(), i, 1));
+    if (!h) continue;
+    std::vector<PgParam> params = {std::string(PQgetvalue(rows.get(), i, 0))};
+    for (std::string& v : notationValues(revisionNotation(h.value())))
+      params.emplace_back(std::move(v));
+    PgResult set = pgExec(conn, set_sql, params);
+    if (!pgOk(set)) return fail(conn, set, "migration 4");
+  }
+  PgResult enable =
+      pgExec(conn, "ALTER TABLE revisions ENABLE TRIGGER revisions_append_only_update");
+  if (!pgOk(enable)) return fail(conn, enable, "migration 4");
   return Ok{};
 }
 
@@ -154,7 +207,7 @@ int pgSchemaVersion(PGconn* conn, std::string* error) {
 
 Status pgMigrate(PGconn* conn, int target, bool create) {
   HANDSHAPE_ASSERT(target >= 0 && target <= latestSchemaVersion(), "unknown schema version");
-  static_assert(kPgMigrations.size() == 3, "PostgreSQL and SQLite migrations must match");
+  static_assert(kPgMigrations.size() == 4, "PostgreSQL and SQLite migrations must match");
   for (;;) {
     PgResult begin = pgExec(conn, "BEGIN");
     if (!pgOk(begin)) return fail(conn, begin, "starting a migration");
@@ -188,6 +241,8 @@ Status pgMigrate(PGconn* conn, int target, bool create) {
     if (!pgOk(step)) return fail(conn, step, what);
     if (next == 2)
       if (Status s = backfillGlossKeys(conn); !s) return s;
+    if (next == 4)
+      if (Status s = backfillNotation(conn); !s) return s;
     PgResult bump = pgExec(conn, "UPDATE lexicon_schema SET version = $1", {std::to_string(next)});
     if (!pgOk(bump)) return fail(conn, bump, what);
     rollback.armed = false;

@@ -62,6 +62,24 @@ bool retryable(const std::string& state) {
 
 const std::string kSelect = std::string("SELECT ") + kRevisionColumns;
 
+std::vector<PgParam> insertParams(const Revision& r) {
+  std::vector<PgParam> params = {
+      std::to_string(r.sign_id),
+      std::to_string(r.number),
+      r.created_at,
+      r.content.transcriber,
+      r.content.gloss,
+      foldGloss(r.content.gloss),
+      r.content.notes,
+      r.deleted ? "true" : "false",
+      toJson(r.content.dominant).dump(),
+      shapeText(r.content.non_dominant),
+      shapeText(r.content.end),
+      r.restored_from ? PgParam(std::to_string(*r.restored_from)) : std::nullopt};
+  for (std::string& v : notationValues(r.notation)) params.emplace_back(std::move(v));
+  return params;
+}
+
 class PostgresStore final : public LexiconStore {
  public:
   PostgresStore(std::string conninfo, std::string name, const StoreOptions& options)
@@ -130,6 +148,26 @@ class PostgresStore final : public LexiconStore {
             " LIMIT $3 OFFSET $4",
         {key, include_deleted ? "true" : "false", std::to_string(limit), std::to_string(offset)},
         "searching");
+  }
+  LexiconResult<std::vector<Revision>> findByNotation(const std::vector<NotationFilter>& filters,
+                                                      bool include_deleted, int limit,
+                                                      int offset) override {
+    std::string sql = kSelect + " FROM current_revisions WHERE ";
+    std::vector<PgParam> params;
+    for (const NotationFilter& f : filters) {
+      params.emplace_back(f.value);
+      // The 0/1 columns are integers; every value is bound as text.
+      const bool flag = f.column == "notation_spread" || f.column == "notation_thumb_contact";
+      sql +=
+          f.column + " = $" + std::to_string(params.size()) + (flag ? "::integer" : "") + " AND ";
+    }
+    params.emplace_back(include_deleted ? "true" : "false");
+    sql += "($" + std::to_string(params.size()) + "::boolean OR NOT deleted) ORDER BY sign_id";
+    params.emplace_back(std::to_string(limit));
+    sql += " LIMIT $" + std::to_string(params.size());
+    params.emplace_back(std::to_string(offset));
+    sql += " OFFSET $" + std::to_string(params.size());
+    return read(sql, params, "searching by notation");
   }
   LexiconResult<std::vector<Revision>> currentSigns() override {
     return read(kSelect + " FROM current_revisions WHERE NOT deleted ORDER BY sign_id", {},
@@ -244,13 +282,13 @@ class PostgresStore final : public LexiconStore {
       PgResult ins = pgExec(
           conn_,
           "INSERT INTO revisions (sign_id, number, created_at, transcriber, gloss, gloss_key, "
-          "notes, deleted, dominant, non_dominant, end_shape, restored_from) "
-          "VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
-          {std::to_string(r.sign_id), std::to_string(r.number), r.created_at, r.content.transcriber,
-           r.content.gloss, foldGloss(r.content.gloss), r.content.notes,
-           r.deleted ? "true" : "false", toJson(r.content.dominant).dump(),
-           shapeText(r.content.non_dominant), shapeText(r.content.end),
-           r.restored_from ? PgParam(std::to_string(*r.restored_from)) : std::nullopt});
+          "notes, deleted, dominant, non_dominant, end_shape, restored_from, "
+          "notation_hamnosys, notation_sigml, notation_base, notation_thumb, "
+          "notation_finger_shape, notation_selected, notation_flexion, notation_spread, "
+          "notation_thumb_position, notation_thumb_contact, notation_handconfig) "
+          "VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, "
+          "$18, $19, $20, $21, $22, $23)",
+          insertParams(r));
       if (!pgOk(ins)) {
         if (pgState(ins) == "23505" && r.number > 1)  // unique (sign_id, number)
           return LexiconError{LexiconErrorKind::Conflict,

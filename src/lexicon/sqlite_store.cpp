@@ -138,6 +138,27 @@ class SqliteStore final : public LexiconStore {
       return copyAll(s, "searching");
     }());
   }
+  LexiconResult<std::vector<Revision>> findByNotation(const std::vector<NotationFilter>& filters,
+                                                      bool include_deleted, int limit,
+                                                      int offset) override {
+    std::string sql = std::string("SELECT ") + kRevisionColumns + " FROM current_revisions WHERE ";
+    int n = 0;
+    for (const NotationFilter& f : filters)
+      sql += f.column + " = ?" + std::to_string(++n) + " AND ";
+    sql += "(?" + std::to_string(n + 1) + " OR deleted = 0) ORDER BY sign_id LIMIT ?" +
+           std::to_string(n + 2) + " OFFSET ?" + std::to_string(n + 3);
+    return decodeAll([&]() -> LexiconResult<std::vector<CopiedRow>> {
+      std::lock_guard lock(mutex_);
+      Statement s(db_, sql);
+      if (!s.prepared()) return storageError("searching by notation", s.prepareCode());
+      for (std::size_t k = 0; k < filters.size(); ++k)
+        s.bind(static_cast<int>(k + 1), std::string_view(filters[k].value));
+      s.bind(n + 1, include_deleted ? 1 : 0);
+      s.bind(n + 2, limit);
+      s.bind(n + 3, offset);
+      return copyAll(s, "searching by notation");
+    }());
+  }
   LexiconResult<std::vector<Revision>> currentSigns() override {
     return decodeAll([&]() -> LexiconResult<std::vector<CopiedRow>> {
       std::lock_guard lock(mutex_);
@@ -222,8 +243,12 @@ class SqliteStore final : public LexiconStore {
   LexiconStatus insertRevision(const Revision& r) {
     Statement s(db_,
                 "INSERT INTO revisions (sign_id, number, created_at, transcriber, gloss, "
-                "gloss_key, notes, deleted, dominant, non_dominant, end_shape, restored_from) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+                "gloss_key, notes, deleted, dominant, non_dominant, end_shape, restored_from, "
+                "notation_hamnosys, notation_sigml, notation_base, notation_thumb, "
+                "notation_finger_shape, notation_selected, notation_flexion, notation_spread, "
+                "notation_thumb_position, notation_thumb_contact, notation_handconfig) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, "
+                "?17, ?18, ?19, ?20, ?21, ?22, ?23)");
     if (!s.prepared()) return storageError("writing revision", s.prepareCode());
     s.bind(1, r.sign_id);
     s.bind(2, r.number);
@@ -240,6 +265,9 @@ class SqliteStore final : public LexiconStore {
       s.bind(12, *r.restored_from);
     else
       s.bindNull(12);
+    const std::array<std::string, 11> notation = notationValues(r.notation);
+    for (std::size_t k = 0; k < notation.size(); ++k)
+      s.bind(13 + static_cast<int>(k), std::string_view(notation[k]));
     if (const int rc = s.step(); rc != SQLITE_DONE) return storageError("writing revision", rc);
     return std::nullopt;
   }

@@ -22,9 +22,9 @@ add_subdirectory(animation)  # fingerspelling and its planner
 # throw-away server (tests/postgres/).
 handshape_add_test(lexicon_test lexicon/lexicon_test.cpp lexicon/lexicon_concurrency_test.cpp
                    lexicon/lexicon_exchange_test.cpp lexicon/lexicon_postgres_test.cpp
-                   lexicon/lexicon_accounts_test.cpp
+                   lexicon/lexicon_accounts_test.cpp lexicon/lexicon_notation_test.cpp
                    lexicon/lexicon_backends.cpp
-                   LIBS handshape::lexicon SQLite::SQLite3 PkgConfig::LIBPQ
+                   LIBS handshape::lexicon handshape::notation SQLite::SQLite3 PkgConfig::LIBPQ
                    PROPERTIES FIXTURES_REQUIRED postgres)
 target_include_directories(lexicon_test PRIVATE ${PROJECT_SOURCE_DIR}/src/lexicon)
 target_compile_definitions(lexicon_test PRIVATE

@@ -102,6 +102,29 @@ inline constexpr std::size_t kMaxGlossBytes = 200;
 inline constexpr std::size_t kMaxNotesBytes = 20000;
 inline constexpr std::size_t kMaxTranscriberBytes = 200;
 
+/// The notation of a revision's dominant hand, as the lexicon stores it: one
+/// column each, so that a search by feature is an indexed equality
+/// (docs/notation.md, "In the lexicon"). Computed on every write by
+/// revisionNotation, never taken from the caller.
+struct RevisionNotation {
+  std::string hamnosys;          ///< HamNoSys Unicode text (UTF-8, the font's code points)
+  std::string sigml;             ///< the SiGML symbol names, space-separated
+  std::string base_form;         ///< "fist", "finger23spread", ... (name(BaseForm))
+  std::string thumb;             ///< "default", "out", "across", "open" (name(ThumbModifier))
+  std::string finger_shape;      ///< the selected fingers' shape: "straight", "bent", ...
+  std::string selected_fingers;  ///< ASL-LEX: "i", "im", "imrp", "t", ...
+  std::string flexion;           ///< ASL-LEX: FullyOpen, Bent, Flat, Curved, ...
+  bool spread = false;           ///< ASL-LEX: the selected fingers are spread
+  std::string thumb_position;    ///< ASL-LEX: "Open" or "Closed"
+  bool thumb_contact = false;    ///< ASL-LEX: the thumb touches a selected finger
+  std::string handconfig;        ///< gestural SiGML's handconfig attributes
+  bool operator==(const RevisionNotation&) const = default;
+};
+
+/// The one rule for a revision's notation: notate() (notation.h) of the
+/// handshape's controls on the standard model, default settings.
+RevisionNotation revisionNotation(const Handshape& hand);
+
 /// One stored revision of a sign.
 struct Revision {
   std::int64_t sign_id = 0;
@@ -110,6 +133,9 @@ struct Revision {
   bool deleted = false;              ///< a tombstone: the sign is deleted as of this revision
   std::optional<int> restored_from;  ///< the revision number this one copies
   SignContent content;
+  /// The dominant hand's notation, computed when the revision was written
+  /// (or by migration 4 for older ones); always revisionNotation(dominant).
+  RevisionNotation notation;
 };
 
 /// A sign with its whole history, oldest first (export, import).
@@ -122,6 +148,23 @@ struct GlossQuery {
   std::string text{};  ///< case-insensitive substring; empty lists every sign
   int limit = 50;      ///< at most this many, 1..1000
   int offset = 0;      ///< for paging
+  bool include_deleted = false;
+};
+
+/// A search by notation feature: every given field must equal the stored
+/// one (RevisionNotation); fields left empty match anything. At least one
+/// feature must be given.
+struct NotationQuery {
+  std::optional<std::string> base_form{};         ///< "finger23spread"
+  std::optional<std::string> thumb{};             ///< "default", "out", "across", "open"
+  std::optional<std::string> finger_shape{};      ///< "straight", "bent", ...
+  std::optional<std::string> selected_fingers{};  ///< "im"
+  std::optional<std::string> flexion{};           ///< "FullyOpen", ...
+  std::optional<bool> spread{};
+  std::optional<std::string> thumb_position{};  ///< "Open", "Closed"
+  std::optional<bool> thumb_contact{};
+  int limit = 50;  ///< at most this many, 1..1000
+  int offset = 0;  ///< for paging
   bool include_deleted = false;
 };
 
@@ -221,6 +264,10 @@ class Lexicon {
   /// Current revisions whose gloss contains the text, prefix matches first,
   /// then by gloss.
   LexiconResult<std::vector<Revision>> findByGloss(const GlossQuery& query) const;
+  /// Current revisions whose dominant hand's notation has every feature the
+  /// query gives, by sign id. An unknown feature value is BadInput listing
+  /// the known ones.
+  LexiconResult<std::vector<Revision>> findByNotation(const NotationQuery& query) const;
   /// The `limit` current (not deleted) signs whose dominant handshape is
   /// nearest to `shape` by the metric, nearest first.
   LexiconResult<std::vector<NearSign>> findByHandshape(const HandshapeControls& shape,

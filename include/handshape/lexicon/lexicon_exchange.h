@@ -9,7 +9,9 @@
 //               "transcriber": "...", "gloss": "MOTHER", "notes": "",
 //               "deleted": false, "restored_from": null,
 //               "dominant": {"format": "handshape/1", ...},
-//               "non_dominant": null, "end": null}, ...]}, ...]}
+//               "non_dominant": null, "end": null,
+//               "notation": {"hamnosys": "...", "sigml": "hamfist ...", ...}},
+//              ...]}, ...]}
 //
 // CSV (RFC 4180: comma-separated, fields with commas, quotes or line breaks
 // quoted, quotes doubled, CRLF or LF): one row per revision, for spreadsheets,
@@ -37,8 +39,11 @@ inline constexpr int kMaxImportProblems = 50;
 /// The export's signs as JSON / CSV text.
 nlohmann::json lexiconToJson(const std::vector<SignHistory>& signs);
 std::string lexiconToCsv(const std::vector<SignHistory>& signs);
-/// One revision as JSON (the element of "revisions" above, plus "sign").
+/// One revision as JSON (the element of "revisions" above, plus "sign"),
+/// with "notation": the dominant hand's RevisionNotation (read only: an
+/// import recomputes it).
 nlohmann::json revisionToJson(const Revision& revision);
+nlohmann::json notationToJson(const RevisionNotation& notation);
 
 /// A parse that failed: every problem found, one per entry.
 struct ImportProblems {
@@ -67,7 +72,9 @@ LexiconResult<LexiconCopyReport> copyLexicon(const Lexicon& from, Lexicon& to);
 
 /// The CSV header, in order: sign, revision, created_at, transcriber, gloss,
 /// notes, deleted, restored_from, then for each of dominant, non_dominant and
-/// end: <hand>.hand, <hand>.name and the 16 controls (<hand>.thumb.spread ...).
+/// end: <hand>.hand, <hand>.name, the 16 controls (<hand>.thumb.spread ...)
+/// and <hand>.orientation; last the dominant hand's notation, notation.hamnosys
+/// ... notation.handconfig (exported; ignored on import, which recomputes it).
 const std::vector<std::string>& lexiconCsvColumns();
 
 /// RFC 4180 reader: the rows of `text` with the 1-based line each row starts
