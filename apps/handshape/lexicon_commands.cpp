@@ -135,4 +135,64 @@ int runLexiconUser(const LexiconUserSettings& settings) {
   return kExitOk;
 }
 
+CLI::App* addLexiconFind(CLI::App& lexicon_cmd, LexiconFindSettings& s) {
+  CLI::App* cmd = lexicon_cmd.add_subcommand(
+      "find", "Find the current signs by notation feature of the dominant hand");
+  cmd->add_option("--db", s.db, "the lexicon: an SQLite file or a PostgreSQL URI")
+      ->capture_default_str();
+  cmd->add_option("--base-form", s.base_form,
+                  "HamNoSys base form: fist, flathand, finger23spread, ...");
+  cmd->add_option("--thumb", s.thumb, "HamNoSys thumb: default, out, across, open");
+  cmd->add_option("--finger-shape", s.finger_shape,
+                  "the selected fingers' shape: straight, bent, round, hooked, ...");
+  cmd->add_option("--selected-fingers", s.selected_fingers,
+                  "ASL-LEX selected fingers: i, im, imrp, t, ...");
+  cmd->add_option("--flexion", s.flexion,
+                  "ASL-LEX flexion: FullyOpen, Bent, Flat, Curved, FullyClosed, Stacked, Crossed");
+  cmd->add_option("--spread", s.spread, "ASL-LEX spread: yes or no")
+      ->check(CLI::IsMember({"yes", "no"}));
+  cmd->add_option("--thumb-position", s.thumb_position, "ASL-LEX thumb position: Open or Closed");
+  cmd->add_option("--thumb-contact", s.thumb_contact, "ASL-LEX thumb contact: yes or no")
+      ->check(CLI::IsMember({"yes", "no"}));
+  cmd->add_option("--limit", s.limit, "at most this many signs (1..1000)")->capture_default_str();
+  cmd->add_flag("--include-deleted", s.include_deleted,
+                "also signs whose current revision is a deletion");
+  cmd->add_flag("--json", s.json, "print the revisions as JSON");
+  return cmd;
+}
+
+int runLexiconFind(const LexiconFindSettings& s) {
+  LexiconResult<Lexicon> opened = Lexicon::open({.path = s.db, .create = false});
+  if (!opened) {
+    std::cerr << "Error: " << opened.error() << '\n';
+    return kExitBadInput;
+  }
+  NotationQuery q;
+  q.base_form = s.base_form;
+  q.thumb = s.thumb;
+  q.finger_shape = s.finger_shape;
+  q.selected_fingers = s.selected_fingers;
+  q.flexion = s.flexion;
+  q.thumb_position = s.thumb_position;
+  if (s.spread) q.spread = *s.spread == "yes";
+  if (s.thumb_contact) q.thumb_contact = *s.thumb_contact == "yes";
+  q.limit = s.limit;
+  q.include_deleted = s.include_deleted;
+  LexiconResult<std::vector<Revision>> found = opened.value().findByNotation(q);
+  if (!found) {
+    std::cerr << "Error: " << found.error() << '\n';
+    return kExitBadInput;
+  }
+  if (s.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const Revision& r : found.value()) out.push_back(revisionToJson(r));
+    std::cout << out.dump(2) << '\n';
+    return kExitOk;
+  }
+  for (const Revision& r : found.value())
+    std::cout << r.sign_id << '\t' << r.number << '\t' << r.content.gloss << '\t'
+              << r.notation.sigml << '\n';
+  return kExitOk;
+}
+
 }  // namespace handshape::cli

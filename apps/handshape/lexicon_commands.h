@@ -2,6 +2,9 @@
 // `handshape lexicon ...`: whole-lexicon commands (docs/studio.md, "A team
 // lexicon").
 
+#include <CLI/CLI.hpp>
+
+#include <optional>
 #include <string>
 
 namespace handshape::cli {
@@ -30,5 +33,26 @@ struct LexiconUserSettings {
 /// from a terminal, typed twice without echo. Exit 0, or 1 with the reason
 /// (a taken name, a short password, the last admin, no such user).
 int runLexiconUser(const LexiconUserSettings& settings);
+
+/// `handshape lexicon find --db DB --selected-fingers im --spread yes ...`:
+/// the current signs whose dominant hand's stored notation has every given
+/// feature (docs/notation.md, "In the lexicon"). One line per sign (id,
+/// revision, gloss, SiGML names), or with --json the revisions as the
+/// studio's API gives them.
+struct LexiconFindSettings {
+  std::string db = "handshape-lexicon.sqlite";  ///< as `handshape studio --db`
+  std::optional<std::string> base_form, thumb, finger_shape, selected_fingers, flexion,
+      thumb_position;
+  std::optional<std::string> spread, thumb_contact;  ///< "yes" or "no"
+  int limit = 50;
+  bool include_deleted = false;
+  bool json = false;
+};
+/// Registers `find` under `handshape lexicon` (kept here so that main.cpp
+/// only calls it).
+CLI::App* addLexiconFind(CLI::App& lexicon_cmd, LexiconFindSettings& settings);
+/// Exit 0 (also when nothing matches), or 1 with the reason (no such
+/// lexicon, an unknown feature value, no feature given).
+int runLexiconFind(const LexiconFindSettings& settings);
 
 }  // namespace handshape::cli

@@ -274,6 +274,8 @@ int run(int argc, char** argv) {
       ->required();
   copy_cmd->add_option("TO", lexicon_copy.to, "target, empty or new: a file or a PostgreSQL URI")
       ->required();
+  cli::LexiconFindSettings lexicon_find;  // `handshape lexicon find` (lexicon_commands.h)
+  CLI::App* find_cmd = cli::addLexiconFind(*lexicon_cmd, lexicon_find);
   // `handshape lexicon user ...`: accounts (docs/studio.md, "Accounts").
   cli::LexiconUserSettings lexicon_user;
   CLI::App* user_cmd =
@@ -351,6 +353,7 @@ int run(int argc, char** argv) {
   if (*studio_cmd) return cli::runStudio(studio);
   if (*copy_cmd) return cli::runLexiconCopy(lexicon_copy);
   if (*user_cmd) return cli::runLexiconUser(lexicon_user);
+  if (*find_cmd) return cli::runLexiconFind(lexicon_find);
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;

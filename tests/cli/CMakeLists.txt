@@ -17,7 +17,7 @@ endif()
 # `handshape lexicon copy`, between SQLite files and the PostgreSQL test server.
 handshape_add_test(lexicon_cli_test lexicon_cli_test.cpp
                    ${PROJECT_SOURCE_DIR}/tests/unit/lexicon/lexicon_backends.cpp
-                   LIBS handshape::lexicon SQLite::SQLite3 PkgConfig::LIBPQ
+                   LIBS handshape::lexicon handshape::notation SQLite::SQLite3 PkgConfig::LIBPQ
                    PROPERTIES FIXTURES_REQUIRED postgres)
 target_include_directories(lexicon_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/src/lexicon
                                                     ${PROJECT_SOURCE_DIR}/tests/unit)

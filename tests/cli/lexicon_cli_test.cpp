@@ -5,6 +5,7 @@
 // `handshape lexicon user`, the accounts of either backend.
 #include "handshape/lexicon/lexicon.h"
 #include "handshape/lexicon/lexicon_exchange.h"
+#include "handshape/notation/notation.h"
 
 #include <gtest/gtest.h>
 
@@ -57,6 +58,45 @@ TEST(CliLexiconCopy, AFileToAServerAndBackExportsTheSame) {
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_NE(again.err.find("already has 1 signs"), std::string::npos) << again.err;
   EXPECT_EQ(exportJson(back), exportJson(source));
+}
+
+// `handshape lexicon find`: the signs with every given notation feature.
+TEST(CliLexiconFind, FindsSignsByNotationFeature) {
+  TestStorage files(TestBackend::Sqlite);
+  const std::string db = files.fresh();
+  {
+    Lexicon l = Lexicon::open({.path = db}).value();
+    for (auto [gloss, base] :
+         {std::pair{"VICTORY", BaseForm::Finger23Spread}, std::pair{"UNCLE", BaseForm::Finger23},
+          std::pair{"BOOK", BaseForm::FlatHand}}) {
+      SignContent c;
+      c.gloss = gloss;
+      HamNoSysHandshape h;
+      h.base = base;
+      c.dominant.controls = canonicalControls(h);
+      ASSERT_TRUE(l.createSign(c).ok());
+    }
+  }
+  const auto v = runCommand(kCli + " lexicon find --db " + shellQuote(db) +
+                            " --selected-fingers im --spread yes");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_EQ(v.out, "1\t1\tVICTORY\thamfinger23spread\n");
+  const auto im =
+      runCommand(kCli + " lexicon find --db " + shellQuote(db) + " --selected-fingers im --json");
+  ASSERT_EQ(im.exit_code, 0) << im.err;
+  const nlohmann::json found = nlohmann::json::parse(im.out);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0]["gloss"], "VICTORY");
+  EXPECT_EQ(found[1]["gloss"], "UNCLE");
+  EXPECT_EQ(found[1]["notation"]["base_form"], "finger23");
+  const auto typo =
+      runCommand(kCli + " lexicon find --db " + shellQuote(db) + " --base-form finger23spred");
+  EXPECT_EQ(typo.exit_code, 1);
+  EXPECT_NE(typo.err.find("base_form: unknown value 'finger23spred'"), std::string::npos)
+      << typo.err;
+  const auto none = runCommand(kCli + " lexicon find --db " + shellQuote(db));
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("at least one feature"), std::string::npos) << none.err;
 }
 
 TEST(CliLexiconCopy, ASourceThatDoesNotExistIsNeverCreated) {
