@@ -705,7 +705,50 @@ struct StudioServer::Impl {
             res.set_header("Cache-Control", "max-age=3600");
             res.set_content(glb.value(), "model/gltf-binary");
           });
+    route("GET", "/api/notation/font", [this](auto&, auto& res, auto&) {
+      std::ifstream in(settings.hamnosys_font, std::ios::binary);
+      if (settings.hamnosys_font.empty() || !in)
+        return sendError(res, 404, "no HamNoSys font here (texlive-fonts-extra installs it)");
+      std::ostringstream content;
+      content << in.rdbuf();
+      res.set_header("Cache-Control", "max-age=86400");
+      res.set_content(content.str(), "font/ttf");
+    });
     route("GET", "/api/signs", [this](const httplib::Request& req, auto& res, auto&) {
+      // A search by notation feature (docs/notation.md, "In the lexicon")
+      // when any feature parameter is given, else by gloss.
+      NotationQuery nq;
+      bool by_notation = false;
+      auto text = [&](const char* key, std::optional<std::string>* out) {
+        if (!req.has_param(key)) return;
+        *out = req.get_param_value(key);
+        by_notation = true;
+      };
+      auto flag = [&](const char* key, std::optional<bool>* out) {
+        if (!req.has_param(key)) return;
+        *out = queryBool(req, key);
+        by_notation = true;
+      };
+      text("base_form", &nq.base_form);
+      text("thumb", &nq.thumb);
+      text("finger_shape", &nq.finger_shape);
+      text("selected_fingers", &nq.selected_fingers);
+      text("flexion", &nq.flexion);
+      text("thumb_position", &nq.thumb_position);
+      flag("spread", &nq.spread);
+      flag("thumb_contact", &nq.thumb_contact);
+      if (by_notation) {
+        if (req.has_param("q"))
+          return sendError(res, 400, "q: a gloss search cannot be combined with notation features");
+        nq.limit = queryInt(req, "limit", 50, 1, 1000);
+        nq.offset = queryInt(req, "offset", 0, 0, 1'000'000'000);
+        nq.include_deleted = queryBool(req, "include_deleted");
+        LexiconResult<std::vector<Revision>> r = lexicon.findByNotation(nq);
+        if (!r) return sendFailure(res, r);
+        json signs = json::array();
+        for (const Revision& rev : r.value()) signs.push_back(revisionToJson(rev));
+        return sendJson(res, 200, {{"signs", signs}});
+      }
       GlossQuery q;
       q.text = req.get_param_value("q");
       q.limit = queryInt(req, "limit", 50, 1, 1000);

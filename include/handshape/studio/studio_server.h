@@ -91,6 +91,12 @@ struct StudioSettings {
   /// Serve the page from this directory instead of the files built into the
   /// binary (for working on the page without rebuilding). Empty: built in.
   std::string web_root{};
+  /// The HamNoSysUnicode font (CTAN `hamnosys`, LPPL 1.3) the notation panel
+  /// writes glyphs in, served as it is at /api/notation/font when the file
+  /// exists; Debian's texlive-fonts-extra installs it at this path. Missing:
+  /// 404, and the page shows the SiGML names alone (docs/studio.md).
+  std::string hamnosys_font =
+      "/usr/share/texlive/texmf-dist/fonts/truetype/public/hamnosys/HamNoSysUnicode.ttf";
   /// When not empty, every /api/ request must carry this secret, as
   /// `Authorization: Bearer TOKEN` or as the cookie the page gets when it is
   /// opened with `?token=TOKEN` (docs/studio.md, "Security"), for programs

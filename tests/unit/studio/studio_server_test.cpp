@@ -393,6 +393,41 @@ TEST_F(StudioApi, SearchByGlossAndByHandshape) {
               "limit");
 }
 
+// GET /api/signs with notation features (docs/notation.md, "In the lexicon").
+TEST_F(StudioApi, SearchByNotationFeature) {
+  ASSERT_EQ(post("/api/signs", signBody("FLAT")).status, 201);
+  json fist_sign = signBody("FIST");
+  fist_sign["dominant"] = toJson(Handshape{"", Side::Right, fist()});
+  ASSERT_EQ(post("/api/signs", fist_sign).status, 201);
+  Reply fists = send("GET", "/api/signs?base_form=fist");
+  ASSERT_EQ(fists.status, 200) << fists.text;
+  ASSERT_EQ(fists.body["signs"].size(), 1u);
+  EXPECT_EQ(fists.body["signs"][0]["gloss"], "FIST");
+  EXPECT_EQ(fists.body["signs"][0]["notation"]["base_form"], "fist");
+  Reply flat = send("GET", "/api/signs?base_form=flathand&spread=false");
+  ASSERT_EQ(flat.status, 200) << flat.text;
+  ASSERT_EQ(flat.body["signs"].size(), 1u);
+  EXPECT_EQ(flat.body["signs"][0]["gloss"], "FLAT");
+  EXPECT_EQ(send("GET", "/api/signs?base_form=flathand&spread=true").body["signs"].size(), 0u);
+  expectError(send("GET", "/api/signs?base_form=fistt"), 400, "base_form: unknown value");
+  expectError(send("GET", "/api/signs?spread=maybe"), 400, "spread");
+  expectError(send("GET", "/api/signs?base_form=fist&q=F"), 400, "cannot be combined");
+}
+
+TEST_F(StudioApi, TheHamNoSysFontIsServedWhenInstalled) {
+  StudioSettings settings;
+  settings.hamnosys_font = dir_.file("missing.ttf");
+  startServer({}, settings);
+  expectError(send("GET", "/api/notation/font"), 404, "HamNoSys font");
+  settings.hamnosys_font = dir_.file("font.ttf");
+  std::ofstream(settings.hamnosys_font, std::ios::binary) << "not really a font";
+  startServer({}, settings);
+  Reply font = send("GET", "/api/notation/font");
+  EXPECT_EQ(font.status, 200);
+  EXPECT_EQ(font.text, "not really a font");
+  EXPECT_EQ(font.content_type, "font/ttf");
+}
+
 TEST_F(StudioApi, ExportAndImportRoundTripAndBadImportsChangeNothing) {
   ASSERT_EQ(post("/api/signs", signBody("HELLO, \"WORLD\"")).status, 201);
   ASSERT_EQ(send("PUT", "/api/signs/1", signBody("HELLO", 30).dump()).status, 200);
