@@ -45,3 +45,13 @@ target_link_options(handshape_model PRIVATE -O2
   -sALLOW_MEMORY_GROWTH=1 -sFILESYSTEM=0
   "-sEXPORTED_FUNCTIONS=_malloc,_free,_hs_control_count,_hs_body_count,_hs_landmark_count,_hs_model_json,_hs_pose"
   "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,HEAPF64")
+
+# The notation panel's hs_notate (docs/notation.md, "In the studio"): notate
+# and what it reads, the same sources as the native handshape_notation
+# (without fromNotation, which needs Ceres). hs_notate is exported by
+# EMSCRIPTEN_KEEPALIVE, so the export list above is untouched.
+set(notation_sources
+  notation/notate.cpp notation/symbols.cpp
+  library/classification.cpp library/contacts.cpp)
+list(TRANSFORM notation_sources PREPEND ${HANDSHAPE_ROOT}/src/)
+target_sources(handshape_model PRIVATE ${notation_sources})

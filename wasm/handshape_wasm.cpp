@@ -93,3 +93,24 @@ EMSCRIPTEN_KEEPALIVE int hs_pose(const double* controls, int left, double* bodie
 }
 
 }  // extern "C"
+
+// ---- the notation panel (docs/notation.md, "In the studio") ----------------
+// The notation of the hand on screen, computed by the same notate() as the
+// CLI's `handshape notate` and the lexicon's stored notation.
+
+#include "handshape/notation/notation.h"
+
+extern "C" {
+
+/// The handshape-notation/1 JSON of 16 controls (Control order, degrees;
+/// clamped as posing does). The pointer stays valid until the next call that
+/// returns text.
+EMSCRIPTEN_KEEPALIVE const char* hs_notate(const double* controls) {
+  using namespace handshape;
+  HandshapeControls c;
+  for (int i = 0; i < kControlCount; ++i) set(c, static_cast<Control>(i), controls[i]);
+  scratch() = toJson(notate(HandModel::standard(), c)).dump();
+  return scratch().c_str();
+}
+
+}  // extern "C"

@@ -1,7 +1,9 @@
 // The studio's WebAssembly model against the native CLI: for random poses
 // (inside and beyond the control ranges, both hands), every landmark and body
 // transform must agree to 1e-9 mm (quaternions to 1e-12, up to sign), and the
-// clamps must be the same. Run by CTest:
+// clamps must be the same. The notation panel's hs_notate must give what
+// `handshape notate` gives: every symbol, feature and value the same, every
+// measured number within 1e-9. Run by CTest:
 //   node wasm_matches_native.mjs <handshape CLI> <dir with handshape_model.js>
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -44,6 +46,28 @@ function wasmPose(values, left) {
   };
 }
 
+// The notation JSON of the wasm and the CLI: strings, booleans and structure
+// equal, numbers within kNotationTolerance (the same doubles, up to the last
+// bits of the kinematics above). Returns the first difference, or null.
+const kNotationTolerance = 1e-9;
+function notationDifference(a, b, where = '') {
+  if (typeof a === 'number' && typeof b === 'number')
+    return Math.abs(a - b) <= kNotationTolerance ? null : `${where}: ${a} vs ${b}`;
+  if (Array.isArray(a) !== Array.isArray(b) || typeof a !== typeof b)
+    return `${where}: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`;
+  if (a === null || typeof a !== 'object') return a === b ? null : `${where}: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`;
+  const keys = new Set([...Object.keys(a), ...Object.keys(b)]);
+  for (const k of keys) {
+    const d = notationDifference(a[k], b[k], `${where}.${k}`);
+    if (d) return d;
+  }
+  return null;
+}
+function wasmNotate(values) {
+  M.HEAPF64.set(values, inBuf / 8);
+  return JSON.parse(M.UTF8ToString(M._hs_notate(inBuf)));
+}
+
 // Seeded generator (mulberry32) so a failure can be replayed.
 let seed = 20261213;
 function random() {
@@ -56,6 +80,7 @@ function random() {
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-wasm-'));
 const poses = 40;
 let worst = 0, worstQ = 0, failures = 0;
+const bases = new Set();  // the base forms the poses reached (a check that cannot pass vacuously)
 for (let p = 0; p < poses; ++p) {
   // 10% beyond each end of the range, so clamping is exercised too.
   const values = controls.map(c => {
@@ -81,6 +106,13 @@ for (let p = 0; p < poses; ++p) {
                                                q[2] * w.bodies[7 * i + 5] + q[3] * w.bodies[7 * i + 6]) || 1;
     for (let k = 0; k < 4; ++k) worstQ = Math.max(worstQ, Math.abs(q[k] - s * w.bodies[7 * i + 3 + k]));
   });
+  const nativeNotation = JSON.parse(execFileSync(cli, ['notate', '--compact', file], { stdio: ['ignore', 'pipe', 'ignore'] }));
+  const notationDiff = notationDifference(nativeNotation, wasmNotate(values));
+  if (notationDiff) {
+    console.error(`pose ${p}: notation differs at ${notationDiff}`);
+    ++failures;
+  }
+  bases.add(nativeNotation.hamnosys.base);
   const nativeClamps = native.clamped.map(c => c.control).join(',');
   const wasmClamps = [];
   for (let k = 0; k < w.clamps.length; k += 3) wasmClamps.push(controls[w.clamps[k]].name);
@@ -100,6 +132,22 @@ if (!Array.isArray(radii) || radii.length !== bodyCount || radii[0] !== null ||
   console.error(`capsule_radii: ${JSON.stringify(radii)}`);
   ++failures;
 }
+// Random poses are mostly fists and odd shapes; the notation must also agree
+// on the canonical flat hand (all controls 0).
+{
+  const zero = new Array(controls.length).fill(0);
+  const file = path.join(os.tmpdir(), `handshape-wasm-flat-${process.pid}.json`);
+  fs.writeFileSync(file, JSON.stringify({ format: 'handshape/1' }));
+  const native = JSON.parse(execFileSync(cli, ['notate', '--compact', file], { stdio: ['ignore', 'pipe', 'ignore'] }));
+  fs.rmSync(file, { force: true });
+  const d = notationDifference(native, wasmNotate(zero));
+  if (d || native.hamnosys.base !== 'hamflathand') {
+    console.error(`flat hand: notation differs at ${d} (native base ${native.hamnosys.base})`);
+    ++failures;
+  }
+  bases.add(native.hamnosys.base);
+}
+console.log(`notation: ${poses + 1} hands agree, base forms ${[...bases].join(' ')}`);
 console.log(`${poses} poses: largest position difference ${worst.toExponential(2)} mm, ` +
             `largest quaternion difference ${worstQ.toExponential(2)}`);
 if (worst > 1e-9) { console.error('positions differ by more than 1e-9 mm'); ++failures; }
