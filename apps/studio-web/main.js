@@ -3,6 +3,7 @@
 // save it to the lexicon, find it again, and restore older revisions.
 import { api, setCsrfToken } from '/api.js';
 import { loadModel } from '/model.js';
+import { showNotation } from '/notation.js';
 import { FAN, PRESET_SOURCES, SAME_DEG, START_SHAPE, presetsFrom } from '/presets.js';
 import { HandView } from '/view.js';
 
@@ -262,6 +263,7 @@ class Studio {
     this.view.setPose(pose.bodies, this.left);
     this.syncInputs(pose.clamps);
     this.renderClamps(pose.clamps);
+    showNotation(this.values);  // the notation panel (notation.js)
     this.renderCompare();  // after: it poses the compared hand into the same buffers
     this.updateButtons();
     clearTimeout(this.feedbackTimer);

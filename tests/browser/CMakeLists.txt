@@ -14,6 +14,11 @@ if(HANDSHAPE_NODE AND TARGET handshape_wasm AND EXISTS ${PROJECT_SOURCE_DIR}/nod
   set_tests_properties(browser_accounts PROPERTIES
     ENVIRONMENT "HANDSHAPE_CLI=$<TARGET_FILE:handshape_cli>"
     LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
+  add_test(NAME browser_notation
+           COMMAND ${HANDSHAPE_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/notation.test.mjs)
+  set_tests_properties(browser_notation PROPERTIES
+    ENVIRONMENT "HANDSHAPE_CLI=$<TARGET_FILE:handshape_cli>"
+    LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   message(STATUS "browser tests skipped: need node, emscripten, npm ci (playwright-core) and chromium")
 endif()
