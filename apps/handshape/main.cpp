@@ -263,6 +263,9 @@ int run(int argc, char** argv) {
                        "require sign-in (always on beyond loopback and on PostgreSQL)");
   studio_cmd->add_option("--web-root", studio.web_root,
                          "serve the page from this directory instead of the built-in files");
+  studio_cmd->add_option("--hamnosys-font", studio.hamnosys_font,
+                         "the HamNoSysUnicode.ttf the notation panel writes glyphs in (default: "
+                         "texlive-fonts-extra's, when installed)");
 
   // `handshape lexicon copy` (lexicon_commands.h).
   CLI::App* lexicon_cmd = app.add_subcommand("lexicon", "Whole-lexicon operations");

@@ -219,12 +219,12 @@ int runStudio(const StudioCommandSettings& settings) {
                 << " has no admin yet, so nobody can manage users from the studio; create "
                    "one: handshape lexicon user add NAME --role admin --db ...\n";
   }
-  StudioServer server(lex,
-                      {.host = settings.host,
-                       .port = settings.port,
-                       .web_root = settings.web_root,
-                       .accounts = accounts},
-                      std::move(hooks));
+  StudioSettings server_settings{.host = settings.host,
+                                 .port = settings.port,
+                                 .web_root = settings.web_root,
+                                 .accounts = accounts};
+  if (!settings.hamnosys_font.empty()) server_settings.hamnosys_font = settings.hamnosys_font;
+  StudioServer server(lex, server_settings, std::move(hooks));
   if (Status s = server.start(); !s) {
     std::cerr << "Error: " << s.error() << '\n';
     return kExitBadInput;

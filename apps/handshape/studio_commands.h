@@ -15,6 +15,9 @@ struct StudioCommandSettings {
   int port = 8080;                 ///< 0 picks a free port
   bool seed = true;                ///< fill a new, empty lexicon with the library handshapes
   std::string web_root{};          ///< serve the page from this directory (development)
+  /// The HamNoSysUnicode font for the notation panel; empty: Debian's path
+  /// (StudioSettings::hamnosys_font).
+  std::string hamnosys_font{};
   /// Require sign-in (docs/studio.md, "Accounts"); on anyway beyond loopback
   /// and on a PostgreSQL lexicon.
   bool accounts = false;

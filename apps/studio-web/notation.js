@@ -11,16 +11,13 @@
 import createHandshapeModel from '/wasm/handshape_model.js';
 
 const FONT_FAMILY = 'HamNoSysUnicode';
-// A failed font load (no font installed, or not yet signed in) is retried
-// no sooner than this (ms).
-const FONT_RETRY_MS = 30000;
 
 let modulePromise = null;
 let module = null;
 let input = 0;
 let pending = null;  // the latest values asked for before the module loaded
-let fontState = 'none';  // 'none' | 'loading' | 'ready' | 'failed'
-let fontFailedAt = 0;
+let fontState = 'none';  // 'none' | 'loading' | 'ready' | 'absent'
+
 
 function loadModule() {
   modulePromise ??= createHandshapeModel().then(M => {
@@ -32,23 +29,23 @@ function loadModule() {
   return modulePromise;
 }
 
+// Once: /api/health says whether the studio has the font (public, so a
+// missing font or a page not yet signed in is never a failed request).
 function loadFont() {
-  if (fontState === 'ready' || fontState === 'loading') return;
-  if (fontState === 'failed' && performance.now() - fontFailedAt < FONT_RETRY_MS) return;
-  if (typeof FontFace === 'undefined') return;
+  if (fontState !== 'none') return;
+  if (typeof FontFace === 'undefined') { fontState = 'absent'; return; }
   fontState = 'loading';
-  const face = new FontFace(FONT_FAMILY, 'url(/api/notation/font)');
-  face.load().then(f => {
+  fetch('/api/health').then(r => r.json()).then(health => {
+    if (!health.hamnosys_font) throw new Error('no HamNoSys font');
+    return new FontFace(FONT_FAMILY, 'url(/api/notation/font)').load();
+  }).then(f => {
     document.fonts.add(f);
     fontState = 'ready';
     const panel = document.getElementById('notation-panel');
     if (panel) panel.dataset.font = 'ready';
     const glyphs = document.getElementById('notation-glyphs');
     if (glyphs) glyphs.hidden = false;
-  }, () => {
-    fontState = 'failed';
-    fontFailedAt = performance.now();
-  });
+  }, () => { fontState = 'absent'; });
 }
 
 /// The notation of 16 control values (degrees, Control order), as

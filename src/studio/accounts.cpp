@@ -63,7 +63,10 @@ nlohmann::json sessionJson(const Session& session) {
 }
 
 bool isPublicApiPath(const std::string& path) {
-  return path == "/api/health" || path == "/api/login" || path == "/api/me";
+  // The HamNoSys font holds no lexicon data; the page's notation panel may
+  // load it before anyone signs in (docs/studio.md, "Notation").
+  return path == "/api/health" || path == "/api/login" || path == "/api/me" ||
+         path == "/api/notation/font";
 }
 
 // The HTTP status a lexicon failure is answered with (docs/studio.md,

@@ -623,15 +623,21 @@ struct StudioServer::Impl {
 
   void registerRoutes() {
     route("GET", "/api/health", [this](auto&, auto& res, auto&) {
+      std::error_code ec;
       LexiconResult<std::int64_t> n = lexicon.signCount();
       if (!n) return sendFailure(res, n);
-      sendJson(res, 200,
-               {{"ok", true},
-                {"schema_version", Lexicon::schemaVersion()},
-                {"signs", n.value()},
-                {"library", hooks.library.size()},
-                {"collisions", static_cast<bool>(hooks.collisions)},
-                {"hand_mesh", static_cast<bool>(hooks.hand_glb)}});
+      sendJson(
+          res, 200,
+          {{"ok", true},
+           {"schema_version", Lexicon::schemaVersion()},
+           {"signs", n.value()},
+           {"library", hooks.library.size()},
+           {"collisions", static_cast<bool>(hooks.collisions)},
+           {"hand_mesh", static_cast<bool>(hooks.hand_glb)},
+           // Whether /api/notation/font serves the font (the page asks
+           // first, so that a missing font is not a failed request).
+           {"hamnosys_font", !settings.hamnosys_font.empty() &&
+                                 std::filesystem::is_regular_file(settings.hamnosys_font, ec)}});
     });
     route("GET", "/api/model", [](auto&, auto& res, auto&) {
       const HandModel& model = HandModel::standard();

@@ -37,6 +37,11 @@ function cliNotate(dir, handshape) {
   return JSON.parse(execFileSync(CLI, ['notate', '--compact', file]));
 }
 
+const DEBIAN_FONT = '/usr/share/texlive/texmf-dist/fonts/truetype/public/hamnosys/HamNoSysUnicode.ttf';
+// A HamNoSysUnicode.ttf to serve with --hamnosys-font (e.g. extracted from
+// texlive-fonts-extra); without one the glyph test has nothing to show.
+const FONT = process.env.HANDSHAPE_HAMNOSYS_FONT || (fs.existsSync(DEBIAN_FONT) ? DEBIAN_FONT : '');
+
 async function typeControl(page, name, value) {
   const [d, k] = name.split('.');
   await page.fill(`#num-${d}-${k}`, String(value));
@@ -77,14 +82,33 @@ describe('the notation panel', () => {
     assert.equal(moved.hamnosys, nativeMoved.hamnosys.unicode);
     assert.equal(nativeMoved.phonology.asl_lex.selected_fingers, 'i');
     // The glyphs need the HamNoSys font; without it the names stand alone.
-    const fontServed = fs.existsSync(
-      '/usr/share/texlive/texmf-dist/fonts/truetype/public/hamnosys/HamNoSysUnicode.ttf');
-    if (!fontServed) {
+    if (!fs.existsSync(DEBIAN_FONT)) {
       assert.equal(moved.font, 'names');
       assert.equal(await page.locator('#notation-glyphs').isHidden(), true);
     }
-    // The font request may 404 (no font installed): that is the fallback, not an error.
-    assert.deepEqual(page.errors.filter(e => !/404|notation\/font/.test(e)), []);
+    assert.deepEqual(page.errors, []);
     await page.close();
+  });
+
+  test('writes the HamNoSys glyphs in the served font', { skip: !FONT && 'no HamNoSysUnicode.ttf (set HANDSHAPE_HAMNOSYS_FONT)' }, async () => {
+    const fontStudio = await startStudio(CLI, { args: ['--hamnosys-font', FONT] });
+    try {
+      const page = await openStudio(browser.context, fontStudio.url);
+      await page.waitForFunction(() => document.getElementById('notation-panel').dataset.font === 'ready',
+                                 null, { timeout: 15000 });
+      const shown = await page.evaluate(async () => {
+        const el = document.getElementById('notation-glyphs');
+        return { hidden: el.hidden, text: el.textContent,
+                 loaded: document.fonts.check('28px HamNoSysUnicode', el.textContent) };
+      });
+      const p = await panel(page);
+      assert.equal(shown.hidden, false);
+      assert.equal(shown.text, p.hamnosys);
+      assert.ok(shown.loaded, 'the font is loaded for the glyphs');
+      assert.deepEqual(page.errors, []);
+      await page.close();
+    } finally {
+      await fontStudio.stop();
+    }
   });
 });

@@ -419,9 +419,11 @@ TEST_F(StudioApi, TheHamNoSysFontIsServedWhenInstalled) {
   settings.hamnosys_font = dir_.file("missing.ttf");
   startServer({}, settings);
   expectError(send("GET", "/api/notation/font"), 404, "HamNoSys font");
+  EXPECT_EQ(send("GET", "/api/health").body["hamnosys_font"], false);
   settings.hamnosys_font = dir_.file("font.ttf");
   std::ofstream(settings.hamnosys_font, std::ios::binary) << "not really a font";
   startServer({}, settings);
+  EXPECT_EQ(send("GET", "/api/health").body["hamnosys_font"], true);
   Reply font = send("GET", "/api/notation/font");
   EXPECT_EQ(font.status, 200);
   EXPECT_EQ(font.text, "not really a font");
