@@ -18,6 +18,7 @@
 namespace handshape {
 
 using lexicon_detail::LexiconStatus;
+using lexicon_detail::setNotation;
 using lexicon_detail::StoreWriter;
 
 std::string_view name(LexiconErrorKind kind) {
@@ -315,6 +316,19 @@ LexiconResult<Revision> lexicon_detail::decodeRevision(const RowView& s, const s
       *notation_text[k] = std::move(*t);
     }
   }
+  // The non-dominant hand's text: NULL for one-handed signs.
+  const char* nd_columns[] = {"notation_non_dominant_hamnosys", "notation_non_dominant_sigml"};
+  std::optional<std::string>* nd_fields[] = {&r.non_dominant_hamnosys, &r.non_dominant_sigml};
+  for (int k = 0; k < 2; ++k) {
+    if (s.isNull(23 + k)) continue;
+    std::optional<std::string> t = s.text(23 + k);
+    if (!t) return corrupt(nd_columns[k], "expected text");
+    if (!isValidUtf8(*t)) return corrupt(nd_columns[k], "not valid UTF-8");
+    *nd_fields[k] = std::move(*t);
+  }
+  if (r.non_dominant_hamnosys.has_value() != r.content.non_dominant.has_value() ||
+      r.non_dominant_sigml.has_value() != r.content.non_dominant.has_value())
+    return corrupt("notation_non_dominant_sigml", "present exactly when non_dominant is");
   return r;
 }
 
@@ -336,6 +350,17 @@ RevisionNotation revisionNotation(const Handshape& hand) {
   out.thumb_contact = n.asl_lex.thumb_contact;
   out.handconfig = handConfigText(n.handconfig);
   return out;
+}
+
+void lexicon_detail::setNotation(Revision& r) {
+  r.notation = revisionNotation(r.content.dominant);
+  r.non_dominant_hamnosys.reset();
+  r.non_dominant_sigml.reset();
+  if (r.content.non_dominant) {
+    RevisionNotation nd = revisionNotation(*r.content.non_dominant);
+    r.non_dominant_hamnosys = std::move(nd.hamnosys);
+    r.non_dominant_sigml = std::move(nd.sigml);
+  }
 }
 
 std::array<std::string, 11> lexicon_detail::notationValues(const RevisionNotation& n) {
@@ -400,7 +425,7 @@ LexiconResult<Revision> writeRevision(
     if (!r) return r.failure();
     Revision revision = std::move(r).value();
     // The one rule: the stored notation is computed here, from the controls.
-    revision.notation = revisionNotation(revision.content.dominant);
+    setNotation(revision);
     if (LexiconStatus s = w.insertRevision(revision)) return s;
     out = std::move(revision);
     return std::nullopt;
@@ -630,7 +655,7 @@ LexiconResult<int> Lexicon::importAll(const std::vector<SignHistory>& signs, Ids
       Revision copy = r;
       copy.content = std::move(c).value();
       // An import's notation is recomputed, never trusted (docs/file_formats.md).
-      copy.notation = revisionNotation(copy.content.dominant);
+      setNotation(copy);
       revisions.push_back(std::move(copy));
     }
     checked.push_back(std::move(revisions));

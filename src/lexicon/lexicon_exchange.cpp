@@ -94,8 +94,12 @@ json revisionToJson(const Revision& r) {
           {"dominant", toJson(r.content.dominant)},
           {"non_dominant", shapeOrNull(r.content.non_dominant)},
           {"end", shapeOrNull(r.content.end)},
-          // Computed from "dominant"; an import recomputes it (docs/file_formats.md).
-          {"notation", notationToJson(r.notation)}};
+          // Computed from the hands; an import recomputes them (docs/file_formats.md).
+          {"notation", notationToJson(r.notation)},
+          {"non_dominant_notation",
+           r.non_dominant_sigml
+               ? json{{"hamnosys", *r.non_dominant_hamnosys}, {"sigml", *r.non_dominant_sigml}}
+               : json(nullptr)}};
 }
 
 json lexiconToJson(const std::vector<SignHistory>& signs) {
@@ -257,10 +261,13 @@ constexpr int kFixedColumns = 8;
 // empty for the citation form).
 constexpr int kShapeColumns = 3 + kControlCount;
 constexpr const char* kNotationCsvColumns[] = {
-    "notation.hamnosys",      "notation.sigml",        "notation.base_form",
-    "notation.thumb",         "notation.finger_shape", "notation.selected_fingers",
-    "notation.flexion",       "notation.spread",       "notation.thumb_position",
-    "notation.thumb_contact", "notation.handconfig"};
+    "notation.hamnosys",          "notation.sigml",
+    "notation.base_form",         "notation.thumb",
+    "notation.finger_shape",      "notation.selected_fingers",
+    "notation.flexion",           "notation.spread",
+    "notation.thumb_position",    "notation.thumb_contact",
+    "notation.handconfig",        "non_dominant.notation.hamnosys",
+    "non_dominant.notation.sigml"};
 }  // namespace
 
 const std::vector<std::string>& lexiconCsvColumns() {
@@ -362,7 +369,8 @@ std::string lexiconToCsv(const std::vector<SignHistory>& signs) {
       for (const std::string& v :
            {n.hamnosys, n.sigml, n.base_form, n.thumb, n.finger_shape, n.selected_fingers,
             n.flexion, std::string(n.spread ? "1" : "0"), n.thumb_position,
-            std::string(n.thumb_contact ? "1" : "0"), n.handconfig})
+            std::string(n.thumb_contact ? "1" : "0"), n.handconfig,
+            r.non_dominant_hamnosys.value_or(""), r.non_dominant_sigml.value_or("")})
         f.push_back(escapeCsvText(v));
       for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + csvField(f[i]);
       out += "\r\n";

@@ -45,8 +45,9 @@ inline constexpr const char* kRevisionColumns =
     "id, sign_id, number, created_at, transcriber, gloss, notes, deleted, dominant, "
     "non_dominant, end_shape, restored_from, notation_hamnosys, notation_sigml, notation_base, "
     "notation_thumb, notation_finger_shape, notation_selected, notation_flexion, notation_spread, "
-    "notation_thumb_position, notation_thumb_contact, notation_handconfig";
-inline constexpr int kRevisionColumnCount = 23;
+    "notation_thumb_position, notation_thumb_contact, notation_handconfig, "
+    "notation_non_dominant_hamnosys, notation_non_dominant_sigml";
+inline constexpr int kRevisionColumnCount = 25;
 
 /// The notation columns in RevisionNotation's order, and a revision's values
 /// for them as text (booleans "0"/"1"): what insertRevision writes.
@@ -55,6 +56,9 @@ inline constexpr std::array<const char*, 11> kNotationColumns = {
     "notation_finger_shape",   "notation_selected",      "notation_flexion",   "notation_spread",
     "notation_thumb_position", "notation_thumb_contact", "notation_handconfig"};
 std::array<std::string, 11> notationValues(const RevisionNotation& n);
+/// Sets a revision's notation and its non-dominant hand's text from its
+/// content (the one rule, revisionNotation).
+void setNotation(Revision& r);
 
 /// One equality of a notation search: a column of kNotationColumns and the
 /// text it must hold.

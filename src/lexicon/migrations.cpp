@@ -109,6 +109,8 @@ ALTER TABLE revisions ADD COLUMN notation_spread INTEGER CHECK (notation_spread 
 ALTER TABLE revisions ADD COLUMN notation_thumb_position TEXT;
 ALTER TABLE revisions ADD COLUMN notation_thumb_contact INTEGER CHECK (notation_thumb_contact IN (0, 1));
 ALTER TABLE revisions ADD COLUMN notation_handconfig TEXT;
+ALTER TABLE revisions ADD COLUMN notation_non_dominant_hamnosys TEXT;
+ALTER TABLE revisions ADD COLUMN notation_non_dominant_sigml TEXT;
 DROP TRIGGER revisions_append_only_update;
 UPDATE revisions SET
   notation_hamnosys = handshape_notation(dominant, 0),
@@ -121,7 +123,9 @@ UPDATE revisions SET
   notation_spread = CAST(handshape_notation(dominant, 7) AS INTEGER),
   notation_thumb_position = handshape_notation(dominant, 8),
   notation_thumb_contact = CAST(handshape_notation(dominant, 9) AS INTEGER),
-  notation_handconfig = handshape_notation(dominant, 10);
+  notation_handconfig = handshape_notation(dominant, 10),
+  notation_non_dominant_hamnosys = handshape_notation(non_dominant, 0),
+  notation_non_dominant_sigml = handshape_notation(non_dominant, 1);
 CREATE TRIGGER revisions_append_only_update BEFORE UPDATE ON revisions
 BEGIN SELECT RAISE(ABORT, 'revisions are append-only'); END;
 CREATE INDEX revisions_notation_base ON revisions (notation_base);
@@ -141,10 +145,10 @@ void foldFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
   sqlite3_result_text64(context, folded.data(), folded.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
 }
 
-// handshape_notation(dominant, k): column k of kNotationColumns for a
-// handshape/1 JSON text, NULL when it does not parse (the row then reads as
-// corrupt, as it already did). The UPDATE asks for eleven columns of each
-// row in turn, so the last notation is kept and computed once per row.
+// handshape_notation(hand, k): column k of kNotationColumns for a
+// handshape/1 JSON text; NULL for NULL (a one-handed sign's non_dominant) and
+// when it does not parse (the row then reads as corrupt, as it already did). The UPDATE asks for
+// eleven columns of each row in turn, so the last notation is kept and computed once per row.
 void notationFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
   if (argc != 2 || sqlite3_value_type(argv[0]) != SQLITE_TEXT) {
     sqlite3_result_null(context);

@@ -116,7 +116,9 @@ ALTER TABLE revisions
   ADD COLUMN notation_spread INTEGER CHECK (notation_spread IN (0, 1)),
   ADD COLUMN notation_thumb_position TEXT,
   ADD COLUMN notation_thumb_contact INTEGER CHECK (notation_thumb_contact IN (0, 1)),
-  ADD COLUMN notation_handconfig TEXT;
+  ADD COLUMN notation_handconfig TEXT,
+  ADD COLUMN notation_non_dominant_hamnosys TEXT,
+  ADD COLUMN notation_non_dominant_sigml TEXT;
 CREATE INDEX revisions_notation_base ON revisions (notation_base);
 CREATE INDEX revisions_notation_selected ON revisions (notation_selected, notation_spread);
 CREATE OR REPLACE VIEW current_revisions AS
@@ -157,19 +159,30 @@ Status backfillNotation(PGconn* conn) {
   PgResult disable =
       pgExec(conn, "ALTER TABLE revisions DISABLE TRIGGER revisions_append_only_update");
   if (!pgOk(disable)) return fail(conn, disable, "migration 4");
-  PgResult rows = pgExec(conn, "SELECT id, dominant FROM revisions");
+  PgResult rows = pgExec(conn, "SELECT id, dominant, non_dominant FROM revisions");
   if (!pgOk(rows)) return fail(conn, rows, "migration 4");
   std::string set_sql = "UPDATE revisions SET ";
   for (std::size_t k = 0; k < kNotationColumns.size(); ++k)
     set_sql += std::string(k ? ", " : "") + kNotationColumns[k] + " = $" + std::to_string(k + 2) +
                (k == 7 || k == 9 ? "::integer" : "");
-  set_sql += " WHERE id = $1";
+  set_sql +=
+      ", notation_non_dominant_hamnosys = $13, notation_non_dominant_sigml = $14 WHERE id = $1";
   for (int i = 0; i < PQntuples(rows.get()); ++i) {
     Result<Handshape> h = parseHandshape(PQgetvalue(rows.get(), i, 1));
     if (!h) continue;
     std::vector<PgParam> params = {std::string(PQgetvalue(rows.get(), i, 0))};
     for (std::string& v : notationValues(revisionNotation(h.value())))
       params.emplace_back(std::move(v));
+    // The non-dominant hand's text, for two-handed signs (NULL otherwise).
+    PgParam nd_hamnosys, nd_sigml;
+    if (PQgetisnull(rows.get(), i, 2) == 0)
+      if (Result<Handshape> nd = parseHandshape(PQgetvalue(rows.get(), i, 2)); nd) {
+        RevisionNotation n = revisionNotation(nd.value());
+        nd_hamnosys = std::move(n.hamnosys);
+        nd_sigml = std::move(n.sigml);
+      }
+    params.push_back(std::move(nd_hamnosys));
+    params.push_back(std::move(nd_sigml));
     PgResult set = pgExec(conn, set_sql, params);
     if (!pgOk(set)) return fail(conn, set, "migration 4");
   }

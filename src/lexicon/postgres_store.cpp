@@ -77,6 +77,8 @@ std::vector<PgParam> insertParams(const Revision& r) {
       shapeText(r.content.end),
       r.restored_from ? PgParam(std::to_string(*r.restored_from)) : std::nullopt};
   for (std::string& v : notationValues(r.notation)) params.emplace_back(std::move(v));
+  params.push_back(r.non_dominant_hamnosys);
+  params.push_back(r.non_dominant_sigml);
   return params;
 }
 
@@ -285,9 +287,10 @@ class PostgresStore final : public LexiconStore {
           "notes, deleted, dominant, non_dominant, end_shape, restored_from, "
           "notation_hamnosys, notation_sigml, notation_base, notation_thumb, "
           "notation_finger_shape, notation_selected, notation_flexion, notation_spread, "
-          "notation_thumb_position, notation_thumb_contact, notation_handconfig) "
+          "notation_thumb_position, notation_thumb_contact, notation_handconfig, "
+          "notation_non_dominant_hamnosys, notation_non_dominant_sigml) "
           "VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, "
-          "$18, $19, $20, $21, $22, $23)",
+          "$18, $19, $20, $21, $22, $23, $24, $25)",
           insertParams(r));
       if (!pgOk(ins)) {
         if (pgState(ins) == "23505" && r.number > 1)  // unique (sign_id, number)

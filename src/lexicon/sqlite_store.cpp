@@ -246,9 +246,10 @@ class SqliteStore final : public LexiconStore {
                 "gloss_key, notes, deleted, dominant, non_dominant, end_shape, restored_from, "
                 "notation_hamnosys, notation_sigml, notation_base, notation_thumb, "
                 "notation_finger_shape, notation_selected, notation_flexion, notation_spread, "
-                "notation_thumb_position, notation_thumb_contact, notation_handconfig) "
+                "notation_thumb_position, notation_thumb_contact, notation_handconfig, "
+                "notation_non_dominant_hamnosys, notation_non_dominant_sigml) "
                 "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, "
-                "?17, ?18, ?19, ?20, ?21, ?22, ?23)");
+                "?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25)");
     if (!s.prepared()) return storageError("writing revision", s.prepareCode());
     s.bind(1, r.sign_id);
     s.bind(2, r.number);
@@ -268,6 +269,8 @@ class SqliteStore final : public LexiconStore {
     const std::array<std::string, 11> notation = notationValues(r.notation);
     for (std::size_t k = 0; k < notation.size(); ++k)
       s.bind(13 + static_cast<int>(k), std::string_view(notation[k]));
+    s.bind(24, r.non_dominant_hamnosys);
+    s.bind(25, r.non_dominant_sigml);
     if (const int rc = s.step(); rc != SQLITE_DONE) return storageError("writing revision", rc);
     return std::nullopt;
   }

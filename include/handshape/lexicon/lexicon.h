@@ -136,6 +136,11 @@ struct Revision {
   /// The dominant hand's notation, computed when the revision was written
   /// (or by migration 4 for older ones); always revisionNotation(dominant).
   RevisionNotation notation;
+  /// A two-handed sign's non-dominant hand in notation, computed the same
+  /// way (revisionNotation(non_dominant)): its HamNoSys text and SiGML
+  /// names only, not searchable. Empty for one-handed signs.
+  std::optional<std::string> non_dominant_hamnosys;
+  std::optional<std::string> non_dominant_sigml;
 };
 
 /// A sign with its whole history, oldest first (export, import).

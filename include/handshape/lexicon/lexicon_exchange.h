@@ -74,7 +74,8 @@ LexiconResult<LexiconCopyReport> copyLexicon(const Lexicon& from, Lexicon& to);
 /// notes, deleted, restored_from, then for each of dominant, non_dominant and
 /// end: <hand>.hand, <hand>.name, the 16 controls (<hand>.thumb.spread ...)
 /// and <hand>.orientation; last the dominant hand's notation, notation.hamnosys
-/// ... notation.handconfig (exported; ignored on import, which recomputes it).
+/// ... notation.handconfig, non_dominant.notation.hamnosys and .sigml
+/// (exported; ignored on import, which recomputes them).
 const std::vector<std::string>& lexiconCsvColumns();
 
 /// RFC 4180 reader: the rows of `text` with the 1-based line each row starts

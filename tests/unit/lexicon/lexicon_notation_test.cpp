@@ -131,8 +131,16 @@ TEST_P(LexiconNotation, AVersion3LexiconMigratesWithEveryRevisionIntactAndItsNot
       EXPECT_EQ(r.notation.selected_fingers, n.asl_lex.selected_fingers);
       EXPECT_EQ(r.notation.spread, n.asl_lex.spread);
       EXPECT_FALSE(r.notation.sigml.empty());
+      // The non-dominant hand's text, for the two-handed sign only.
+      ASSERT_EQ(r.non_dominant_sigml.has_value(), r.content.non_dominant.has_value());
+      if (r.content.non_dominant) {
+        EXPECT_EQ(*r.non_dominant_sigml, revisionNotation(*r.content.non_dominant).sigml);
+        EXPECT_EQ(*r.non_dominant_hamnosys, revisionNotation(*r.content.non_dominant).hamnosys);
+      }
     }
   }
+  EXPECT_EQ(l.current(9).value().non_dominant_sigml, "hamflathand");
+  EXPECT_FALSE(l.current(3).value().non_dominant_sigml.has_value());
   EXPECT_EQ(l.current(3).value().notation.base_form, "finger23spread");
   EXPECT_EQ(l.revision(3, 2).value().notation.base_form, "flathand");
   // The append-only rule is back after the backfill.
@@ -153,6 +161,16 @@ TEST_P(LexiconNotation, EveryWriteStoresTheNotationOfTheDominantHand) {
   EXPECT_EQ(l.current(a.value().sign_id).value().notation, revisionNotation(v));
   ASSERT_TRUE(l.deleteSign(a.value().sign_id, "r").ok());
   EXPECT_EQ(l.current(a.value().sign_id).value().notation, revisionNotation(v));
+  EXPECT_FALSE(l.current(a.value().sign_id).value().non_dominant_sigml.has_value());
+  // A two-handed sign: the non-dominant hand's text too.
+  SignContent two = signWith("TWO", v);
+  two.non_dominant = shapeOf(BaseForm::FlatHand);
+  LexiconResult<Revision> b = l.createSign(two);
+  ASSERT_TRUE(b.ok()) << b.error();
+  const Revision stored = l.current(b.value().sign_id).value();
+  EXPECT_EQ(stored.notation, revisionNotation(v));
+  EXPECT_EQ(stored.non_dominant_sigml, revisionNotation(*two.non_dominant).sigml);
+  EXPECT_EQ(stored.non_dominant_hamnosys, revisionNotation(*two.non_dominant).hamnosys);
 }
 
 TEST_P(LexiconNotation, FindsCurrentSignsByNotationFeature) {
@@ -230,6 +248,7 @@ TEST_P(LexiconNotation, ExportsCarryTheNotationAndImportsRecomputeIt) {
   EXPECT_EQ(n["spread"], true);
   EXPECT_EQ(n["hamnosys"], revisionNotation(v).hamnosys);
   EXPECT_EQ(n["sigml"], revisionNotation(v).sigml);
+  EXPECT_TRUE(j["signs"][0]["revisions"][0]["non_dominant_notation"].is_null());
   const std::string csv = lexiconToCsv(all);
   EXPECT_NE(csv.find("notation.base_form"), std::string::npos);
   EXPECT_NE(csv.find(",finger23spread,"), std::string::npos);
@@ -255,7 +274,7 @@ TEST_P(LexiconNotation, ExportsCarryTheNotationAndImportsRecomputeIt) {
     for (const CsvRow& row : rows.value()) {
       std::string line;
       for (std::size_t c = 0; c < row.fields.size(); ++c)
-        if (!rows.value()[0].fields[c].starts_with("notation."))
+        if (rows.value()[0].fields[c].find("notation.") == std::string::npos)
           line += (line.empty() ? "" : ",") + csvField(row.fields[c]);
       old_csv += line + "\r\n";
     }
