@@ -265,6 +265,9 @@ int run(int argc, char** argv) {
                        "require sign-in (always on beyond loopback and on PostgreSQL)");
   studio_cmd->add_option("--web-root", studio.web_root,
                          "serve the page from this directory instead of the built-in files");
+  studio_cmd->add_option("--hamnosys-font", studio.hamnosys_font,
+                         "the HamNoSysUnicode.ttf the notation panel writes glyphs in (default: "
+                         "texlive-fonts-extra's, when installed)");
 
   // `handshape lexicon copy` (lexicon_commands.h).
   CLI::App* lexicon_cmd = app.add_subcommand("lexicon", "Whole-lexicon operations");
@@ -276,6 +279,8 @@ int run(int argc, char** argv) {
       ->required();
   copy_cmd->add_option("TO", lexicon_copy.to, "target, empty or new: a file or a PostgreSQL URI")
       ->required();
+  cli::LexiconFindSettings lexicon_find;  // `handshape lexicon find` (lexicon_commands.h)
+  CLI::App* find_cmd = cli::addLexiconFind(*lexicon_cmd, lexicon_find);
   // `handshape lexicon user ...`: accounts (docs/studio.md, "Accounts").
   cli::LexiconUserSettings lexicon_user;
   CLI::App* user_cmd =
@@ -353,6 +358,7 @@ int run(int argc, char** argv) {
   if (*studio_cmd) return cli::runStudio(studio);
   if (*copy_cmd) return cli::runLexiconCopy(lexicon_copy);
   if (*user_cmd) return cli::runLexiconUser(lexicon_user);
+  if (*find_cmd) return cli::runLexiconFind(lexicon_find);
 
   if (*pose_cmd) {
     if (!pose_hand.empty()) pose.side = pose_hand == "left" ? Side::Left : Side::Right;

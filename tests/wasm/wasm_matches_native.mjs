@@ -4,9 +4,11 @@
 // clamps must be the same; with an orientation (random directions, the wrist
 // inside and beyond its limits) the hand's rotation in the signer's space,
 // the forearm's placement and the clamped wrist must agree too (hs_orient
-// against `handshape pose`'s "orientation"). Run by CTest:
+// against `handshape pose`'s "orientation"). The notation panel's hs_notate
+// must give what `handshape notate` gives: every symbol, feature and value
+// the same, every measured number within 1e-9. Run by CTest:
 //   node wasm_matches_native.mjs <handshape CLI> <dir with handshape_model.js>
-import { spawnSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -55,6 +57,28 @@ function wasmPose(values, left) {
   };
 }
 
+// The notation JSON of the wasm and the CLI: strings, booleans and structure
+// equal, numbers within kNotationTolerance (the same doubles, up to the last
+// bits of the kinematics above). Returns the first difference, or null.
+const kNotationTolerance = 1e-9;
+function notationDifference(a, b, where = '') {
+  if (typeof a === 'number' && typeof b === 'number')
+    return Math.abs(a - b) <= kNotationTolerance ? null : `${where}: ${a} vs ${b}`;
+  if (Array.isArray(a) !== Array.isArray(b) || typeof a !== typeof b)
+    return `${where}: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`;
+  if (a === null || typeof a !== 'object') return a === b ? null : `${where}: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`;
+  const keys = new Set([...Object.keys(a), ...Object.keys(b)]);
+  for (const k of keys) {
+    const d = notationDifference(a[k], b[k], `${where}.${k}`);
+    if (d) return d;
+  }
+  return null;
+}
+function wasmNotate(values) {
+  M.HEAPF64.set(values, inBuf / 8);
+  return JSON.parse(M.UTF8ToString(M._hs_notate(inBuf)));
+}
+
 // Seeded generator (mulberry32) so a failure can be replayed.
 let seed = 20261213;
 function random() {
@@ -67,6 +91,7 @@ function random() {
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-wasm-'));
 const poses = 40;
 let worst = 0, worstQ = 0, failures = 0, wristClamped = 0;
+const bases = new Set();  // the base forms the poses reached (a check that cannot pass vacuously)
 // Quaternions agree up to sign.
 function quaternionDifference(a, b) {
   const s = Math.sign(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]) || 1;
@@ -133,6 +158,13 @@ for (let p = 0; p < poses; ++p) {
                                                q[2] * w.bodies[7 * i + 5] + q[3] * w.bodies[7 * i + 6]) || 1;
     for (let k = 0; k < 4; ++k) worstQ = Math.max(worstQ, Math.abs(q[k] - s * w.bodies[7 * i + 3 + k]));
   });
+  const nativeNotation = JSON.parse(execFileSync(cli, ['notate', '--compact', file], { stdio: ['ignore', 'pipe', 'ignore'] }));
+  const notationDiff = notationDifference(nativeNotation, wasmNotate(values));
+  if (notationDiff) {
+    console.error(`pose ${p}: notation differs at ${notationDiff}`);
+    ++failures;
+  }
+  bases.add(nativeNotation.hamnosys.base);
   const nativeClamps = native.clamped.map(c => c.control).join(',');
   const wasmClamps = [];
   for (let k = 0; k < w.clamps.length; k += 3) wasmClamps.push(controls[w.clamps[k]].name);
@@ -175,6 +207,22 @@ if (M._hs_orientation_from_json(text, orientBuf) !== -1 || !/sideways/.test(M.UT
   ++failures;
 }
 if (wristClamped === 0) { console.error('no pose clamped the wrist: the clamp check did not run'); ++failures; }
+// Random poses are mostly fists and odd shapes; the notation must also agree
+// on the canonical flat hand (all controls 0).
+{
+  const zero = new Array(controls.length).fill(0);
+  const file = path.join(os.tmpdir(), `handshape-wasm-flat-${process.pid}.json`);
+  fs.writeFileSync(file, JSON.stringify({ format: 'handshape/1' }));
+  const native = JSON.parse(execFileSync(cli, ['notate', '--compact', file], { stdio: ['ignore', 'pipe', 'ignore'] }));
+  fs.rmSync(file, { force: true });
+  const d = notationDifference(native, wasmNotate(zero));
+  if (d || native.hamnosys.base !== 'hamflathand') {
+    console.error(`flat hand: notation differs at ${d} (native base ${native.hamnosys.base})`);
+    ++failures;
+  }
+  bases.add(native.hamnosys.base);
+}
+console.log(`notation: ${poses + 1} hands agree, base forms ${[...bases].join(' ')}`);
 console.log(`${poses} poses (${poses / 2} oriented, ${wristClamped} with the wrist clamped): largest position ` +
             `difference ${worst.toExponential(2)} mm, largest quaternion difference ${worstQ.toExponential(2)}`);
 if (worst > 1e-9) { console.error('positions differ by more than 1e-9 mm'); ++failures; }
