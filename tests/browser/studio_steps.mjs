@@ -98,8 +98,19 @@ export function plainSteps(from, to, tol) {
   return DIGITS.reduce((n, d) => n + keysOf(d).filter(k => Math.abs(valueOf(from, d, k) - valueOf(to, d, k)) >= tol).length, 0);
 }
 
-async function post(url, body) {
-  const r = await fetch(url, { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(body) });
+// The studio closes a keep-alive connection after 2 s idle (docs/studio.md,
+// "Limits"); on a loaded machine Node's fetch can reuse a pooled connection
+// just as the server closes it ("other side closed"). These requests only
+// compute (no write), so such a request is sent once more on a new
+// connection; any other failure is an error.
+async function post(url, body, retried = false) {
+  let r;
+  try {
+    r = await fetch(url, { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(body) });
+  } catch (e) {
+    if (!retried && e.cause && e.cause.code === 'UND_ERR_SOCKET') return post(url, body, true);
+    throw e;
+  }
   if (!r.ok) throw new Error(`${url}: ${r.status} ${await r.text()}`);
   return r.json();
 }

@@ -236,16 +236,19 @@ TEST_P(LexiconRevisions, EverySaveIsANewRevisionAndNothingIsLost) {
 TEST_P(LexiconRevisions, TheOrientationIsKeptAndARevisionWithoutOneIsTheCitationForm) {
   const std::string path = storage.fresh();
   Lexicon l = openLexicon(path);
+  // A revision saved without an orientation: its stored JSON has no
+  // "orientation" block, as every revision before the wrist controls.
+  LexiconResult<Revision> first = l.createSign(sign("HORSE"));
+  ASSERT_TRUE(first.ok()) << first.error();
+  const std::int64_t id = first.value().sign_id;
   {
     std::unique_ptr<RawDb> raw = RawDb::open(path);
-    ASSERT_TRUE(raw->exec(
-        "INSERT INTO signs (id, created_at) VALUES (9, '2020-01-01T00:00:00Z');"
-        "INSERT INTO revisions (sign_id, number, created_at, transcriber, gloss, gloss_key, "
-        "dominant) VALUES (9, 1, '2020-01-01T00:00:00Z', 'old', 'HORSE', 'horse', "
-        "'{\"format\": \"handshape/1\", \"index\": {\"bend\": 0}}')"))
-        << raw->error();
+    const std::string stored =
+        raw->scalar("SELECT dominant FROM revisions WHERE sign_id = " + std::to_string(id));
+    ASSERT_NE(stored.find("handshape/1"), std::string::npos) << stored << raw->error();
+    EXPECT_EQ(stored.find("orientation"), std::string::npos) << stored;
   }
-  LexiconResult<Revision> old = l.current(9);
+  LexiconResult<Revision> old = l.current(id);
   ASSERT_TRUE(old.ok()) << old.error();
   EXPECT_FALSE(old.value().content.dominant.orientation.has_value());
   EXPECT_TRUE(old.value().content.dominant.orientation.value_or(HandOrientation{}).isCitation());
@@ -256,14 +259,14 @@ TEST_P(LexiconRevisions, TheOrientationIsKeptAndARevisionWithoutOneIsTheCitation
   h.dominant.orientation =
       makeOrientation(Vec3::UnitX(), -Vec3::UnitZ(), {.flexion = 12.5, .forearm_rotation = -40})
           .value();
-  LexiconResult<Revision> saved = l.reviseSign(9, h, 1);
+  LexiconResult<Revision> saved = l.reviseSign(id, h, 1);
   ASSERT_TRUE(saved.ok()) << saved.error();
-  LexiconResult<Revision> back = l.current(9);
+  LexiconResult<Revision> back = l.current(id);
   ASSERT_TRUE(back.ok()) << back.error();
   ASSERT_TRUE(back.value().content.dominant.orientation.has_value());
   EXPECT_EQ(*back.value().content.dominant.orientation, *h.dominant.orientation);
   // Every revision kept: the first still has none.
-  LexiconResult<std::vector<Revision>> history = l.history(9);
+  LexiconResult<std::vector<Revision>> history = l.history(id);
   ASSERT_TRUE(history.ok()) << history.error();
   ASSERT_EQ(history.value().size(), 2u);
   EXPECT_FALSE(history.value()[0].content.dominant.orientation.has_value());
