@@ -1,8 +1,9 @@
 // The studio's screenshots in docs/studio.md ("What it looks like"), taken in
 // headless Chromium at 1400x900 from the built binary, one per state a
 // signer meets: the start, a control's explanation, a library search, the
-// hand from the signer's own view, Compare, a spelled word paused on a
-// letter, and a saved sign with its history. Not a test (the browser tests check
+// hand from the signer's own view, H held sideways with its wrist bent (the
+// Wrist & forearm group in view), the live notation of a handshape, Compare,
+// a spelled word paused on a letter, and a saved sign with its history. Not a test (the browser tests check
 // these states); run it after changing the page:
 //   node tests/browser/screenshots.mjs build/release/apps/handshape/handshape [DIR]
 // DIR defaults to docs/images. JPEG at quality 80: a page is ~100 KB.
@@ -35,6 +36,16 @@ try {
   await page.click('[data-view=own]');
   await save(page, 'own-view');
   await page.click('[data-view=viewer]');
+  await page.fill('#library-search', 'h');
+  await page.click('[data-library="h"]');
+  await page.fill('#num-wrist-flexion', '30');
+  await page.press('#num-wrist-flexion', 'Enter');
+  await page.locator('#wrist-controls').scrollIntoViewIfNeeded();
+  await save(page, 'wrist');
+  await page.fill('#library-search', 'f');
+  await page.click('[data-library="f"]');
+  await page.locator('#notation-panel').scrollIntoViewIfNeeded();
+  await save(page, 'notation');
   await page.fill('#library-search', '');
   await page.click('#reset');
   await page.selectOption('#compare-with', 'a');
