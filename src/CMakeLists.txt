@@ -53,7 +53,8 @@ set_source_files_properties(skinning/skinning.cpp PROPERTIES COMPILE_OPTIONS "-f
 # The landmark fitter (Ceres, Debian libceres-dev) is its own target like the
 # contact solver, so the core library and the WebAssembly build need no Ceres.
 # No public header includes Ceres.
-add_library(handshape_fitting fitting/fitter.cpp fitting/nearest_handshape.cpp fitting/arm.cpp)
+add_library(handshape_fitting fitting/fitter.cpp fitting/nearest_handshape.cpp fitting/arm.cpp
+                              fitting/fit_json.cpp)
 add_library(handshape::fitting ALIAS handshape_fitting)
 target_link_libraries(handshape_fitting PUBLIC handshape::handshape PRIVATE Ceres::ceres)
 handshape_set_warnings(handshape_fitting)

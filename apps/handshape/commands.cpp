@@ -8,6 +8,7 @@
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/model/hand_model.h"
 
+#include "cli_util.h"
 #include "library_commands.h"
 #include <iostream>
 
@@ -17,8 +18,6 @@ namespace {
 void print(const nlohmann::json& j, const OutputSettings& out) {
   std::cout << (out.compact ? j.dump() : j.dump(2)) << '\n';
 }
-
-std::string displayName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // The default hand, or one built for the requested size (errors name the flag).
 Result<HandModel> modelFor(const HandSizeSettings& size) {

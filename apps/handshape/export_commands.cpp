@@ -6,14 +6,13 @@
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/mesh/bone_box_mesh.h"
 
+#include "cli_util.h"
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
 namespace handshape::cli {
 namespace {
-
-std::string displayName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 int fail(const std::string& what, const std::string& why) {
   // readTextFile's errors already start with the path.

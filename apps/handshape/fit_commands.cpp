@@ -1,9 +1,8 @@
 #include "fit_commands.h"
 
 #include "handshape/core/file_io.h"
-#include "handshape/core/statistics.h"
+#include "handshape/fitting/fit_json.h"
 #include "handshape/fitting/nearest_handshape.h"
-#include "handshape/formats/handshape_json.h"
 #include "handshape/formats/landmarks.h"
 #include "handshape/formats/pose_format.h"
 #include "handshape/kinematics/forward_kinematics.h"
@@ -11,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_util.h"
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -21,8 +21,6 @@
 
 namespace handshape::cli {
 namespace {
-
-std::string displayName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 constexpr std::size_t kMaxShapesFileBytes = 16 * kMiB;
 
@@ -52,123 +50,6 @@ std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence, bo
     out.push_back(o);
   }
   return out;
-}
-
-std::string_view residualName(FitResidual r) {
-  return r == FitResidual::Positions ? "positions" : "bone_directions";
-}
-
-nlohmann::json number(double v, double scale = 1000.0) {
-  return std::round(v * scale) / scale;  // keep the JSON readable: 0.001 units
-}
-
-nlohmann::json wristJson(const WristAngles& w, bool rotation_known) {
-  return {{"flexion", number(w.flexion)},
-          {"deviation", number(w.deviation)},
-          {"forearm_rotation",
-           rotation_known ? nlohmann::json(number(w.forearm_rotation)) : nlohmann::json(nullptr)}};
-}
-
-// The arm's reading of a frame (docs/fitting.md, "Orientation from the arm";
-// docs/file_formats.md, "handshape-fit/1").
-nlohmann::json armJson(const ArmFit& arm) {
-  nlohmann::json j;
-  j["wrist"] = wristJson(arm.wrist, arm.forearm_rotation_known);
-  j["wrist_unclamped"] = wristJson(arm.unclamped, arm.forearm_rotation_known);
-  j["clamped"] = arm.clamped;
-  j["forearm_rotation_known"] = arm.forearm_rotation_known;
-  j["elbow_bend_deg"] =
-      arm.elbow_bend_deg ? nlohmann::json(number(*arm.elbow_bend_deg)) : nlohmann::json(nullptr);
-  j["signer_frame"] = std::string(name(arm.signer_frame));
-  const Vec3& f = arm.orientation.fingers;
-  const Vec3& p = arm.orientation.palm;
-  j["orientation"] = {{"fingers", {number(f.x(), 1e4), number(f.y(), 1e4), number(f.z(), 1e4)}},
-                      {"fingers_name", directionName(f)},
-                      {"palm", {number(p.x(), 1e4), number(p.y(), 1e4), number(p.z(), 1e4)}},
-                      {"palm_name", directionName(p)}};
-  return j;
-}
-
-nlohmann::json frameJson(std::size_t index, const HandFit& fit, const HandModel& model, Side side,
-                         const HandshapeMatcher* matcher, int nearest_count) {
-  nlohmann::json j;
-  j["frame"] = index;
-  const FitReport& r = fit.report;
-  nlohmann::json report;
-  report["termination"] = std::string(name(r.termination));
-  report["message"] = r.message;
-  report["iterations"] = r.iterations;
-  report["start"] = std::string(name(r.start));
-  report["initial_cost"] = number(r.initial_cost);
-  report["final_cost"] = number(r.final_cost);
-  nlohmann::json residuals = nlohmann::json::array();
-  for (const std::optional<double>& d : r.residual_mm)
-    residuals.push_back(d ? nlohmann::json(number(*d)) : nlohmann::json(nullptr));
-  report["residual_mm"] = residuals;
-  report["residual_median_mm"] = number(r.medianResidualMm());
-  report["residual_p95_mm"] = number(r.percentileResidualMm(0.95));
-  j["report"] = report;
-  if (!r.usable()) return j;  // no pose to give
-  j["handshape"] = toJson(Handshape{"", side, fit.controls});
-  const QuaternionWxyz q = quaternionWxyz(fit.root.rotation);
-  j["root"] = {
-      {"rotation_wxyz", {number(q.w, 1e6), number(q.x, 1e6), number(q.y, 1e6), number(q.z, 1e6)}},
-      {"translation_mm",
-       {number(fit.root.translation.x()), number(fit.root.translation.y()),
-        number(fit.root.translation.z())}}};
-  j["hand_length_mm"] = number(fit.handLengthMm(model));
-  if (fit.arm) j["arm"] = armJson(*fit.arm);
-  if (matcher != nullptr) {
-    // With the arm's orientation, H and U (P and K, Q and G) are told apart
-    // by it; without, they are one candidate (docs/fitting.md, "Nearest
-    // handshape").
-    const auto count = static_cast<std::size_t>(nearest_count);
-    const std::vector<HandshapeMatch> matches =
-        fit.arm ? matcher->nearest(fit.controls, count, fit.arm->orientation, side)
-                : matcher->nearest(fit.controls, count);
-    nlohmann::json nearest = nlohmann::json::array();
-    for (const HandshapeMatch& m : matches) {
-      nlohmann::json n = {{"name", m.name}, {"distance_mm", number(m.distance_mm)}};
-      if (m.orientation_deg) n["orientation_deg"] = number(*m.orientation_deg);
-      nearest.push_back(std::move(n));
-    }
-    j["nearest"] = nearest;
-  }
-  return j;
-}
-
-// Runs of consecutive frames with the same nearest handshape: the sequence of
-// shapes a transcriber reads off a video (fingerspelling: one run per held
-// letter, short runs between them for the transitions). A frame without a
-// fit ends a run. Every run is listed; "frames" lets a reader drop the short.
-nlohmann::json segmentsJson(const nlohmann::json& frames) {
-  nlohmann::json segments = nlohmann::json::array();
-  std::string name;
-  std::size_t first = 0;
-  std::vector<double> distances;
-  auto close = [&](std::size_t last) {
-    if (name.empty()) return;
-    segments.push_back({{"name", name},
-                        {"first", first},
-                        {"last", last},
-                        {"frames", last - first + 1},
-                        {"median_distance_mm", number(percentile(distances, 0.5))}});
-    name.clear();
-    distances.clear();
-  };
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const nlohmann::json& f = frames[i];
-    const bool matched = f.contains("nearest") && !f["nearest"].empty();
-    const std::string here = matched ? f["nearest"][0]["name"].get<std::string>() : "";
-    if (here != name) {
-      close(i - 1);
-      name = here;
-      first = i;
-    }
-    if (matched) distances.push_back(f["nearest"][0]["distance_mm"].get<double>());
-  }
-  close(frames.size() - 1);
-  return segments;
 }
 
 void drawProgress(std::size_t done, std::size_t total) {
@@ -208,12 +89,12 @@ Result<std::vector<NamedHandshape>> candidateShapes(const FitSettings& settings)
   return parsed;
 }
 
-// One handshape-fit/1 document for one hand's sequence (metric units).
-// `side` overrides the flag and the inference; `quiet_summary` gets the line
-// for standard error.
-nlohmann::json fitDocument(const LandmarkSequence& sequence, const FitSettings& settings,
-                           const std::vector<NamedHandshape>& shapes, std::optional<Side> side,
-                           std::string& summary_line) {
+// Fits one hand's sequence (metric units) into the record a handshape-fit/1
+// document is written from (fitting/fit_json.h). `side` overrides the flag
+// and the inference; `summary_line` gets the line for standard error.
+FitRecord fitHand(const LandmarkSequence& sequence, const FitSettings& settings,
+                  const std::vector<NamedHandshape>& shapes, std::optional<Side> side,
+                  std::string& summary_line) {
   const HandModel& model = HandModel::standard();
   const std::vector<ObservedLandmarks> frames = observations(sequence, settings.use_arm);
   // The model's own millimetres are joint centres; everything else a reader
@@ -232,72 +113,46 @@ nlohmann::json fitDocument(const LandmarkSequence& sequence, const FitSettings& 
 
   const bool show_progress =
       isatty(fileno(stderr)) != 0 && frames.size() >= settings.progress_min_frames;
-  const std::vector<HandFit> fits =
+  FitRecord record;
+  record.fits =
       fitSequence(fitter, frames, show_progress ? FitProgress(drawProgress) : FitProgress{});
+  record.input = settings.input;
+  record.units = sequence.units;
+  record.side = options.side;
+  record.side_from = inferred        ? FitSideSource::Inferred
+                     : settings.side ? FitSideSource::Flag
+                                     : FitSideSource::File;
+  record.file_handedness = sequence.handedness;
+  record.residual = options.residual;
+  record.palm_offsets_per_hl = options.palm_landmark_offset_per_hl;
+  record.palm_offsets_from =
+      settings.palm_offsets == PalmOffsets::Calibrate ? PalmOffsetSource::Calibrated
+      : settings.palm_offsets == PalmOffsets::None    ? PalmOffsetSource::None
+                                                      : PalmOffsetSource::Tracker;
 
+  // With the arm's orientation, H and U (P and K, Q and G) are told apart by
+  // it; without, they are one candidate (docs/fitting.md, "Nearest
+  // handshape").
   const HandshapeMatcher matcher(model, shapes);
-  nlohmann::json out;
-  out["format"] = "handshape-fit/1";
-  out["input"] = settings.input;
-  out["units"] = std::string(name(sequence.units));
-  out["hand"] = std::string(name(options.side));
-  out["hand_from"] = !side ? "inferred" : settings.side ? "flag" : "file";
-  if (sequence.handedness) out["file_handedness"] = std::string(name(*sequence.handedness));
-  out["residual"] = std::string(residualName(options.residual));
-  out["hand_model_length_mm"] = model.handLength();
-  {
-    nlohmann::json offsets = nlohmann::json::array();
-    for (const Vec3& o : options.palm_landmark_offset_per_hl)
-      offsets.push_back({number(o.x(), 1e5), number(o.y(), 1e5), number(o.z(), 1e5)});
-    const char* from = settings.palm_offsets == PalmOffsets::Calibrate ? "calibrated"
-                       : settings.palm_offsets == PalmOffsets::None    ? "none"
-                                                                       : "tracker";
-    out["palm_offsets"] = {{"from", from}, {"per_hand_length", offsets}};
-  }
-  nlohmann::json list = nlohmann::json::array();
-  std::vector<double> medians, p95s;
-  std::vector<double> flexions, deviations, rotations;
-  std::size_t fitted = 0, with_arm = 0, clamped = 0;
-  for (std::size_t i = 0; i < fits.size(); ++i) {
-    list.push_back(frameJson(i, fits[i], model, options.side, &matcher, settings.nearest_count));
-    if (!fits[i].report.usable()) continue;
-    ++fitted;
-    medians.push_back(fits[i].report.medianResidualMm());
-    p95s.push_back(fits[i].report.percentileResidualMm(0.95));
-    if (const std::optional<ArmFit>& arm = fits[i].arm) {
-      ++with_arm;
-      if (arm->clamped) ++clamped;
-      flexions.push_back(arm->unclamped.flexion);
-      deviations.push_back(arm->unclamped.deviation);
-      if (arm->forearm_rotation_known) rotations.push_back(arm->unclamped.forearm_rotation);
+  const auto count = static_cast<std::size_t>(settings.nearest_count);
+  for (const HandFit& fit : record.fits) {
+    if (!fit.report.usable()) {
+      record.nearest.emplace_back();  // a frame without a fit has no candidates
+      continue;
     }
+    record.nearest.push_back(
+        fit.arm ? matcher.nearest(fit.controls, count, fit.arm->orientation, record.side)
+                : matcher.nearest(fit.controls, count));
   }
-  out["summary"] = {{"frames", fits.size()},
-                    {"fitted", fitted},
-                    {"median_of_frame_median_residual_mm", number(percentile(medians, 0.5))},
-                    {"median_of_frame_p95_residual_mm", number(percentile(p95s, 0.5))},
-                    {"p95_of_frame_p95_residual_mm", number(percentile(p95s, 0.95))}};
-  if (with_arm > 0) {
-    auto median = [](const std::vector<double>& v) {
-      return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(number(percentile(v, 0.5)));
-    };
-    out["summary"]["arm"] = {{"frames", with_arm},
-                             {"clamped", clamped},
-                             {"forearm_rotation_known", rotations.size()},
-                             {"median_flexion", median(flexions)},
-                             {"median_deviation", median(deviations)},
-                             {"median_forearm_rotation", median(rotations)}};
-  }
-  out["segments"] = segmentsJson(list);
-  out["frames"] = list;
 
+  const FitSummary summary = summarizeFits(record.fits);
   std::ostringstream line;
-  line << "fitted " << fitted << " of " << fits.size() << " frames as a " << name(options.side)
-       << " hand" << (inferred ? " (inferred)" : "") << "; per-frame residual: median "
-       << percentile(medians, 0.5) << " mm, p95 " << percentile(p95s, 0.5)
-       << " mm (medians over frames)";
+  line << "fitted " << summary.fitted << " of " << summary.frames << " frames as a "
+       << name(options.side) << " hand" << (inferred ? " (inferred)" : "")
+       << "; per-frame residual: median " << summary.median_of_frame_median_residual_mm
+       << " mm, p95 " << summary.median_of_frame_p95_residual_mm << " mm (medians over frames)";
   summary_line = line.str();
-  return out;
+  return record;
 }
 
 int writeDocument(const FitSettings& settings, const nlohmann::json& out) {
@@ -336,15 +191,15 @@ int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& s
     return kExitBadInput;
   }
   const double palm_mm = modelPalmLengthMm(HandModel::standard());
-  nlohmann::json hands = nlohmann::json::array();
-  nlohmann::json absent = nlohmann::json::array();
+  std::vector<FitRecord> hands;
+  std::vector<Side> absent;
   std::vector<std::string> lines;
   for (Side side : {Side::Left, Side::Right}) {
     if (settings.side && *settings.side != side) continue;
     Result<LandmarkSequence> hand = poseHandLandmarks(file.value(), side);
     if (!hand) {
       if (!settings.side) {  // both asked: a file may hold one hand only
-        absent.push_back(std::string(name(side)));
+        absent.push_back(side);
         continue;
       }
       std::cerr << "Error loading " << displayName(settings.input) << ": " << hand.error() << '\n';
@@ -360,19 +215,18 @@ int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& s
     }
     Result<ImageHandScale> scale = imageHandScale(hand.value(), palm_mm);
     if (!scale) {
-      absent.push_back(std::string(name(side)));
+      absent.push_back(side);
       continue;
     }
     std::string line;
-    nlohmann::json doc = fitDocument(scaledToWorldMetres(hand.value(), scale.value().mm_per_unit),
-                                     settings, shapes, side, line);
-    doc["units"] = std::string(name(LandmarkUnits::ImagePixels));
-    doc["component"] = component.name;
-    doc["image_scale"] = {{"mm_per_px", number(scale.value().mm_per_unit, 1e6)},
-                          {"median_palm_px", number(scale.value().median_palm_units)},
-                          {"palm_mm", number(palm_mm)},
-                          {"frames_used", scale.value().frames_used}};
-    hands.push_back(std::move(doc));
+    FitRecord record = fitHand(scaledToWorldMetres(hand.value(), scale.value().mm_per_unit),
+                               settings, shapes, side, line);
+    FitImageScale image;
+    image.component = component.name;
+    image.scale = scale.value();
+    image.palm_mm = palm_mm;
+    record.image = std::move(image);
+    hands.push_back(std::move(record));
     lines.push_back(std::string(name(side)) + ": " + line);
   }
   if (hands.empty()) {
@@ -380,12 +234,8 @@ int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& s
               << ": no hand with a detected frame\n";
     return kExitBadInput;
   }
-  nlohmann::json out;
-  out["format"] = "handshape-fit/1";
-  out["input"] = settings.input;
-  out["fps"] = file.value().fps;
-  out["hands"] = hands;
-  out["absent_hands"] = absent;
+  const nlohmann::json out =
+      fitPoseJson(settings.input, file.value().fps, hands, absent, HandModel::standard());
   if (const int code = writeDocument(settings, out); code != kExitOk) return code;
   for (const std::string& l : lines) std::cerr << l << '\n';
   return kExitOk;
@@ -414,7 +264,8 @@ int runFit(const FitSettings& settings) {
     return kExitBadInput;
   }
   std::string line;
-  const nlohmann::json out = fitDocument(sequence, settings, shapes.value(), settings.side, line);
+  const FitRecord record = fitHand(sequence, settings, shapes.value(), settings.side, line);
+  const nlohmann::json out = fitJson(record, HandModel::standard());
   if (const int code = writeDocument(settings, out); code != kExitOk) return code;
   std::cerr << line << '\n';
   return kExitOk;

@@ -12,6 +12,7 @@
 #include "handshape/library/validity.h"
 #include "handshape/model/hand_model.h"
 
+#include "cli_util.h"
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -34,8 +35,6 @@ void print(const ordered_json& j, const OutputSettings& out) {
   std::cout << (out.compact ? j.dump() : formatJson(j));
   if (out.compact) std::cout << '\n';
 }
-
-std::string displayName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 std::string fixed(double v, int digits) {
   char buf[32];
