@@ -1,5 +1,6 @@
 # The fitter: templated kinematics against FK, Jacobians against finite
-# differences, synthetic recovery and robustness, nearest handshape.
+# differences, synthetic recovery and robustness, nearest handshape, the
+# handshape-fit/1 writer.
 handshape_add_test(fitting_test
   templated_kinematics_test.cpp
   jacobian_test.cpp
@@ -7,6 +8,7 @@ handshape_add_test(fitting_test
   fitter_input_test.cpp
   nearest_handshape_test.cpp
   arm_test.cpp
+  fit_json_test.cpp
   LIBS handshape::fitting handshape::lexicon Ceres::ceres)
 # jacobian_test checks the private residual blocks of src/fitting.
 target_include_directories(fitting_test PRIVATE ${PROJECT_SOURCE_DIR}/src/fitting)
