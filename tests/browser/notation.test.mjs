@@ -10,6 +10,7 @@ import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
 import { launchBrowser, openStudio, startStudio } from './browser.mjs';
+import { typeControl } from './page_helpers.mjs';
 
 const CLI = process.env.HANDSHAPE_CLI;
 if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
@@ -41,12 +42,6 @@ const DEBIAN_FONT = '/usr/share/texlive/texmf-dist/fonts/truetype/public/hamnosy
 // A HamNoSysUnicode.ttf to serve with --hamnosys-font (e.g. extracted from
 // texlive-fonts-extra); without one the glyph test has nothing to show.
 const FONT = process.env.HANDSHAPE_HAMNOSYS_FONT || (fs.existsSync(DEBIAN_FONT) ? DEBIAN_FONT : '');
-
-async function typeControl(page, name, value) {
-  const [d, k] = name.split('.');
-  await page.fill(`#num-${d}-${k}`, String(value));
-  await page.press(`#num-${d}-${k}`, 'Enter');
-}
 
 describe('the notation panel', () => {
   let studio, browser;

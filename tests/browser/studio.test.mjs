@@ -7,41 +7,10 @@ import assert from 'node:assert/strict';
 import { after, before, describe, test } from 'node:test';
 
 import { launchBrowser, openStudio, startStudio } from './browser.mjs';
+import { controlValue, differingFraction, shot, typeControl } from './page_helpers.mjs';
 
 const CLI = process.env.HANDSHAPE_CLI;
 if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
-
-// A fraction of the canvas pixels that differ between two PNG screenshots,
-// decoded in the page (no image library needed in Node).
-async function differingFraction(page, a, b) {
-  return page.evaluate(async ([a64, b64]) => {
-    const decode = async s => {
-      const bytes = Uint8Array.from(atob(s), c => c.charCodeAt(0));
-      const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-      const c = new OffscreenCanvas(bmp.width, bmp.height);
-      const g = c.getContext('2d');
-      g.drawImage(bmp, 0, 0);
-      return g.getImageData(0, 0, bmp.width, bmp.height).data;
-    };
-    const [x, y] = await Promise.all([decode(a64), decode(b64)]);
-    if (x.length !== y.length) return 1;
-    let diff = 0;
-    for (let i = 0; i < x.length; i += 4)
-      if (Math.abs(x[i] - y[i]) + Math.abs(x[i + 1] - y[i + 1]) + Math.abs(x[i + 2] - y[i + 2]) > 24) ++diff;
-    return diff / (x.length / 4);
-  }, [a.toString('base64'), b.toString('base64')]);
-}
-
-// Waits for the frame after the last change, then takes the 3D view's
-// pixels: the WebGL canvas itself (its drawing buffer is kept), not the
-// screen, so the panels over the view (camera, Compare) are not in it.
-async function shot(page) {
-  const url = await page.evaluate(async () => {
-    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
-    return document.querySelector('#canvas-holder canvas').toDataURL('image/png');
-  });
-  return Buffer.from(url.slice(url.indexOf(',') + 1), 'base64');
-}
 
 // The skinned hand on screen follows the model: for each fingertip landmark
 // of the current pose (the WebAssembly model), the distance to the nearest
@@ -69,17 +38,6 @@ async function tipToSkinDistances(page) {
       return Math.min(...verts.map(v => v.distanceTo(tip)));
     });
   });
-}
-
-async function controlValue(page, name) {
-  const [d, k] = name.split('.');
-  return Number(await page.inputValue(`#num-${d}-${k}`));
-}
-
-async function typeControl(page, name, value) {
-  const [d, k] = name.split('.');
-  await page.fill(`#num-${d}-${k}`, String(value));
-  await page.press(`#num-${d}-${k}`, 'Enter');
 }
 
 // ASL "M": thumb under the index, middle and ring fingers, which drape over

@@ -9,6 +9,7 @@ import assert from 'node:assert/strict';
 import { after, before, describe, test } from 'node:test';
 
 import { launchBrowser, openStudio, startStudio } from './browser.mjs';
+import { differingFraction, shot } from './page_helpers.mjs';
 
 const CLI = process.env.HANDSHAPE_CLI;
 if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
@@ -18,36 +19,6 @@ if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
 // anti-aliasing alone never reaches SAME). Placements agree to PLACE_EPS
 // (mm and quaternion components; the page's matrices are float32).
 const CHANGED = 0.005, SAME = 0.0005, PLACE_EPS = 1e-4;
-
-// The share of pixels that differ between two PNG screenshots (decoded in
-// the page), as in studio.test.mjs.
-async function differingFraction(page, a, b) {
-  return page.evaluate(async ([a64, b64]) => {
-    const decode = async s => {
-      const bytes = Uint8Array.from(atob(s), c => c.charCodeAt(0));
-      const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-      const c = new OffscreenCanvas(bmp.width, bmp.height);
-      const g = c.getContext('2d');
-      g.drawImage(bmp, 0, 0);
-      return g.getImageData(0, 0, bmp.width, bmp.height).data;
-    };
-    const [x, y] = await Promise.all([decode(a64), decode(b64)]);
-    if (x.length !== y.length) return 1;
-    let diff = 0;
-    for (let i = 0; i < x.length; i += 4)
-      if (Math.abs(x[i] - y[i]) + Math.abs(x[i + 1] - y[i + 1]) + Math.abs(x[i + 2] - y[i + 2]) > 24) ++diff;
-    return diff / (x.length / 4);
-  }, [a.toString('base64'), b.toString('base64')]);
-}
-
-// The 3D view's pixels after the frame of the last change.
-async function shot(page) {
-  const url = await page.evaluate(async () => {
-    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
-    return document.querySelector('#canvas-holder canvas').toDataURL('image/png');
-  });
-  return Buffer.from(url.slice(url.indexOf(',') + 1), 'base64');
-}
 
 const num = (page, key) => page.inputValue(`#num-wrist-${key}`).then(Number);
 async function typeWrist(page, key, value) {

@@ -25,10 +25,10 @@
 
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
-import http from 'node:http';
-import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+
+import { mediaPipePage, openMediaPipePage, serveMediaPipe } from './mediapipe_page.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '..', '..');
@@ -98,39 +98,11 @@ function median(v) {
   return n % 2 ? s[(n - 1) / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
 }
 
-// The page: loads hands.js and exposes detect(url) -> landmarks | null.
-// Each image must be judged on its own, as a still photograph, not tracked
-// from the previous image's hand: an empty frame sent before each image makes
-// MediaPipe lose any hand it tracks, so it runs its palm detector on the next
-// one. (reset() would do the same but rebuilds the whole graph, ~20 s per
-// image on SwiftShader.)
-const kPage = `<!doctype html><meta charset="utf-8"><title>mediapipe check</title>
-<script src="/mp/hands.js"></script>
-<script>
-let hands, pending = null;
-async function setup() {
-  hands = new Hands({ locateFile: (f) => '/mp/' + f });
-  hands.setOptions({ maxNumHands: 1, modelComplexity: 1, minDetectionConfidence: 0.5,
-                     minTrackingConfidence: 0.5, selfieMode: false });
-  hands.onResults((r) => { if (pending) { pending(r); pending = null; } });
-  await hands.initialize();
-}
-let empty = null;
-function blank() {
-  if (!empty) {
-    empty = document.createElement('canvas');
-    empty.width = empty.height = 256;
-    const g = empty.getContext('2d');
-    g.fillStyle = '#d8dce2';
-    g.fillRect(0, 0, 256, 256);
-  }
-  return empty;
-}
-async function sendAndWait(image) {
-  const done = new Promise((resolve) => { pending = resolve; });
-  await hands.send({ image });
-  return done;
-}
+// The page (mediapipe_page.mjs) plus detect(url) -> landmarks | null and
+// overlay(). Each image must be judged on its own, as a still photograph, not
+// tracked from the previous image's hand: the empty frame sent before each
+// image makes MediaPipe run its palm detector on it.
+const kPage = mediaPipePage('mediapipe check', `
 async function detect(url) {
   const img = new Image();
   img.src = url;
@@ -166,32 +138,11 @@ async function overlay(url, model, mp) {
   if (mp) draw(mp.map(([x, y]) => [x * img.width, y * img.height]), '#d62828');
   return c.toDataURL('image/png');
 }
-</script>`;
+`);
 
-const kTypes = { '.js': 'text/javascript', '.wasm': 'application/wasm', '.png': 'image/png',
-                 '.data': 'application/octet-stream', '.tflite': 'application/octet-stream',
-                 '.binarypb': 'application/octet-stream', '.html': 'text/html' };
-
+// The images of this run at /img/NAME.
 function serve(imagesDir) {
-  const server = http.createServer((req, res) => {
-    const url = decodeURIComponent(new URL(req.url, 'http://127.0.0.1').pathname);
-    let file = null;
-    if (url === '/' || url === '/index.html') {
-      res.writeHead(200, { 'content-type': 'text/html' });
-      res.end(kPage);
-      return;
-    }
-    if (url.startsWith('/mp/')) file = path.join(kMediaPipe, path.basename(url));
-    if (url.startsWith('/img/')) file = path.join(imagesDir, path.basename(url));
-    if (!file || !fs.existsSync(file)) {
-      res.writeHead(404);
-      res.end();
-      return;
-    }
-    res.writeHead(200, { 'content-type': kTypes[path.extname(file)] ?? 'application/octet-stream' });
-    fs.createReadStream(file).pipe(res);
-  });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+  return serveMediaPipe(kPage, (url) => (url.startsWith('/img/') ? path.join(imagesDir, path.basename(url)) : null));
 }
 
 function formatReport(rows, summary, meta) {
@@ -252,32 +203,15 @@ async function main() {
   }
 
   // 2. MediaPipe in headless Chromium, loopback only.
-  const { chromium } = await import('playwright-core');
   const server = await serve(args.out);
-  const port = server.address().port;
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-chromium-'));
-  let context;
+  let context = null, profile = null;
   const rows = [];
   let browserVersion = '?';
   try {
-    context = await chromium.launchPersistentContext(profile, {
-      executablePath: args.chromium,
-      headless: true,
-      args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
-             '--disable-component-update', '--disable-sync', '--use-angle=swiftshader',
-             '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-    });
-    browserVersion = `Chromium ${context.browser()?.version() ?? ''}`.trim();
-    const page = context.pages()[0] ?? (await context.newPage());
-    await page.route('**/*', (route) => {
-      const u = new URL(route.request().url());
-      return u.hostname === '127.0.0.1' ? route.continue() : route.abort();
-    });
-    page.on('pageerror', (e) => console.error('page error:', e.message));
-    await page.goto(`http://127.0.0.1:${port}/`);
-    const t0 = Date.now();
-    await page.evaluate(() => setup());
-    if (process.env.HANDSHAPE_MP_VERBOSE) console.error(`setup: ${Date.now() - t0} ms`);
+    const opened = await openMediaPipePage(args.chromium, server);
+    ({ context, profile } = opened);
+    browserVersion = opened.version;
+    const page = opened.page;
     for (const s of shapes) {
       const t0 = Date.now();
       const r = await page.evaluate((u) => detect(u), `/img/${s.id}.png`);
@@ -305,7 +239,7 @@ async function main() {
   } finally {
     if (context) await context.close();
     server.close();
-    fs.rmSync(profile, { recursive: true, force: true });
+    if (profile) fs.rmSync(profile, { recursive: true, force: true });
   }
 
   const detected = rows.filter((r) => r.detected);

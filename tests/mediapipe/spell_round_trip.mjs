@@ -38,11 +38,12 @@
 
 import { execFile, execFileSync } from 'node:child_process';
 import fs from 'node:fs';
-import http from 'node:http';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { promisify } from 'node:util';
+
+import { mediaPipePage, openMediaPipePage, serveMediaPipe } from './mediapipe_page.mjs';
 
 const execFileAsync = promisify(execFile);
 
@@ -174,33 +175,7 @@ function midKey(letter) {
   return { key: best, t: ks.length === 2 && !letter.name.startsWith('inline:') ? mid : best.time };
 }
 
-const kPage = `<!doctype html><meta charset="utf-8"><title>spell round trip</title>
-<script src="/mp/hands.js"></script>
-<script>
-let hands, pending = null;
-async function setup() {
-  hands = new Hands({ locateFile: (f) => '/mp/' + f });
-  hands.setOptions({ maxNumHands: 1, modelComplexity: 1, minDetectionConfidence: 0.5,
-                     minTrackingConfidence: 0.5, selfieMode: false });
-  hands.onResults((r) => { if (pending) { pending(r); pending = null; } });
-  await hands.initialize();
-}
-let empty = null;
-function blank() {
-  if (!empty) {
-    empty = document.createElement('canvas');
-    empty.width = empty.height = 256;
-    const g = empty.getContext('2d');
-    g.fillStyle = '#d8dce2';
-    g.fillRect(0, 0, 256, 256);
-  }
-  return empty;
-}
-async function sendAndWait(image) {
-  const done = new Promise((resolve) => { pending = resolve; });
-  await hands.send({ image });
-  return done;
-}
+const kPage = mediaPipePage('spell round trip', `
 // An empty frame: MediaPipe loses any hand it tracks and runs its palm
 // detector on the next image (check_mediapipe.mjs: cheaper than
 // hands.reset(), which rebuilds the graph).
@@ -217,33 +192,14 @@ async function detect(url) {
            multiHandWorldLandmarks: (r.multiHandWorldLandmarks ?? []).map(pts),
            multiHandedness: (r.multiHandedness ?? []).map((h) => ({ index: h.index, score: h.score, label: h.label })) };
 }
-</script>`;
+`);
 
-const kTypes = { '.js': 'text/javascript', '.wasm': 'application/wasm', '.png': 'image/png',
-                 '.data': 'application/octet-stream', '.tflite': 'application/octet-stream',
-                 '.binarypb': 'application/octet-stream', '.html': 'text/html' };
-
+// A word's images at /img/WORD/FILE.
 function serve(imagesDir) {
-  const server = http.createServer((req, res) => {
-    const url = decodeURIComponent(new URL(req.url, 'http://127.0.0.1').pathname);
-    if (url === '/' || url === '/index.html') {
-      res.writeHead(200, { 'content-type': 'text/html' });
-      res.end(kPage);
-      return;
-    }
-    let file = null;
-    if (url.startsWith('/mp/')) file = path.join(kMediaPipe, path.basename(url));
+  return serveMediaPipe(kPage, (url) => {
     const m = url.match(/^\/img\/([^/]+)\/([^/]+)$/);
-    if (m) file = path.join(imagesDir, path.basename(m[1]), path.basename(m[2]));
-    if (!file || !fs.existsSync(file)) {
-      res.writeHead(404);
-      res.end();
-      return;
-    }
-    res.writeHead(200, { 'content-type': kTypes[path.extname(file)] ?? 'application/octet-stream' });
-    fs.createReadStream(file).pipe(res);
+    return m ? path.join(imagesDir, path.basename(m[1]), path.basename(m[2])) : null;
   });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
 }
 
 function writeAtomic(file, text) {
@@ -418,28 +374,12 @@ async function main() {
   };
 
   // MediaPipe in headless Chromium, loopback only.
-  const { chromium } = await import('playwright-core');
   const server = await serve(args.out);
-  const port = server.address().port;
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'handshape-chromium-'));
-  let context = null, page = null;
+  let context = null, page = null, profile = null;
   const openPage = async () => {
-    context = await chromium.launchPersistentContext(profile, {
-      executablePath: args.chromium,
-      headless: true,
-      args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
-             '--disable-component-update', '--disable-sync', '--use-angle=swiftshader',
-             '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-    });
-    browserVersion = `Chromium ${context.browser()?.version() ?? ''}`.trim();
-    page = context.pages()[0] ?? (await context.newPage());
-    await page.route('**/*', (route) => {
-      const u = new URL(route.request().url());
-      return u.hostname === '127.0.0.1' ? route.continue() : route.abort();
-    });
-    page.on('pageerror', (e) => console.error('page error:', e.message));
-    await page.goto(`http://127.0.0.1:${port}/`);
-    await page.evaluate(() => setup());
+    const opened = await openMediaPipePage(args.chromium, server);
+    ({ context, page, profile } = opened);
+    browserVersion = opened.version;
   };
   try {
     for (const pending of rendered) {
@@ -471,7 +411,7 @@ async function main() {
   } finally {
     if (context) await context.close();
     server.close();
-    fs.rmSync(profile, { recursive: true, force: true });
+    if (profile) fs.rmSync(profile, { recursive: true, force: true });
   }
 
   console.log(wordLines.join('\n'));
