@@ -10,6 +10,7 @@ add_library(handshape
   formats/handshape_json.cpp
   formats/pose_json.cpp
   formats/pose_format.cpp
+  formats/holistic_json.cpp
   library/asl_lex.cpp
   library/classification.cpp
   library/collision.cpp

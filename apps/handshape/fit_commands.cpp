@@ -3,6 +3,7 @@
 #include "handshape/core/file_io.h"
 #include "handshape/fitting/fit_json.h"
 #include "handshape/fitting/nearest_handshape.h"
+#include "handshape/formats/holistic_json.h"
 #include "handshape/formats/landmarks.h"
 #include "handshape/formats/pose_format.h"
 #include "handshape/kinematics/forward_kinematics.h"
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 #include <utility>
@@ -180,23 +182,23 @@ double modelPalmLengthMm(const HandModel& model) {
   return (f.points[9] - f.points[0]).norm();
 }
 
-// `handshape fit FILE.pose`: each hand component with a detected frame
+// How a hand component of the input is named in the document's "component".
+using ComponentName = std::string (*)(const PoseComponent& component, Side side);
+
+// `handshape fit FILE.pose` (and MediaPipe Holistic JSON, read into the same
+// form: formats/holistic_json.h): each hand component with a detected frame
 // (or the one --hand names) fitted on its own, its side from the component,
 // after an isotropic pixel-to-millimetre scale (the files are image
 // coordinates). One document, "hands": [handshape-fit/1 per hand].
-int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& shapes) {
-  Result<PoseFile> file = readPoseFile(settings.input);
-  if (!file) {
-    std::cerr << "Error loading " << file.error() << '\n';
-    return kExitBadInput;
-  }
+int fitPoseHands(const FitSettings& settings, const std::vector<NamedHandshape>& shapes,
+                 const PoseFile& file, ComponentName component_name) {
   const double palm_mm = modelPalmLengthMm(HandModel::standard());
   std::vector<FitRecord> hands;
   std::vector<Side> absent;
   std::vector<std::string> lines;
   for (Side side : {Side::Left, Side::Right}) {
     if (settings.side && *settings.side != side) continue;
-    Result<LandmarkSequence> hand = poseHandLandmarks(file.value(), side);
+    Result<LandmarkSequence> hand = poseHandLandmarks(file, side);
     if (!hand) {
       if (!settings.side) {  // both asked: a file may hold one hand only
         absent.push_back(side);
@@ -205,8 +207,7 @@ int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& s
       std::cerr << "Error loading " << displayName(settings.input) << ": " << hand.error() << '\n';
       return kExitBadInput;
     }
-    const PoseComponent& component =
-        *file.value().header.component(*poseHandComponent(file.value().header, side));
+    const PoseComponent& component = *file.header.component(*poseHandComponent(file.header, side));
     if (component.format.size() < 4) {  // "XYC": no depth, no 3D fit
       std::cerr << "Error loading " << displayName(settings.input) << ": " << component.name
                 << " has no z (point format " << component.format
@@ -222,7 +223,7 @@ int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& s
     FitRecord record = fitHand(scaledToWorldMetres(hand.value(), scale.value().mm_per_unit),
                                settings, shapes, side, line);
     FitImageScale image;
-    image.component = component.name;
+    image.component = component_name(component, side);
     image.scale = scale.value();
     image.palm_mm = palm_mm;
     record.image = std::move(image);
@@ -235,10 +236,33 @@ int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& s
     return kExitBadInput;
   }
   const nlohmann::json out =
-      fitPoseJson(settings.input, file.value().fps, hands, absent, HandModel::standard());
+      fitPoseJson(settings.input, file.fps, hands, absent, HandModel::standard());
   if (const int code = writeDocument(settings, out); code != kExitOk) return code;
   for (const std::string& l : lines) std::cerr << l << '\n';
   return kExitOk;
+}
+
+int runFitPose(const FitSettings& settings, const std::vector<NamedHandshape>& shapes) {
+  Result<PoseFile> file = readPoseFile(settings.input);
+  if (!file) {
+    std::cerr << "Error loading " << file.error() << '\n';
+    return kExitBadInput;
+  }
+  return fitPoseHands(settings, shapes, file.value(),
+                      [](const PoseComponent& c, Side) { return c.name; });
+}
+
+// MediaPipe Holistic JSON: its hands are named by the member they came from
+// (docs/file_formats.md, "MediaPipe Holistic JSON").
+int runFitHolistic(const FitSettings& settings, const std::vector<NamedHandshape>& shapes,
+                   const HolisticFile& file) {
+  if (!file.image_size)
+    std::cerr << "Warning: " << displayName(settings.input)
+              << " gives no image width and height; its normalised x and y are one unit only "
+                 "for a square image (docs/fitting.md, \"Image coordinates\")\n";
+  return fitPoseHands(settings, shapes, file.pose, [](const PoseComponent&, Side side) {
+    return std::string(side == Side::Left ? "leftHandLandmarks" : "rightHandLandmarks");
+  });
 }
 
 }  // namespace
@@ -250,9 +274,31 @@ int runFit(const FitSettings& settings) {
     return kExitBadInput;
   }
   if (isPoseFile(settings.input)) return runFitPose(settings, shapes.value());
-  Result<LandmarkSequence> read = readLandmarksFile(settings.input);
-  if (!read) {  // the message starts with the file's name
-    std::cerr << "Error loading " << read.error() << '\n';
+  // JSON: MediaPipe Holistic results when they have that shape, else hand
+  // landmarks (docs/cli.md, "handshape fit"). The text is read once (standard
+  // input cannot be read twice), up to the larger Holistic limit.
+  Result<std::string> text =
+      readTextFile(settings.input, kMaxHolisticFileBytes, "a landmark or Holistic JSON file");
+  if (!text) {  // the message starts with the file's name
+    std::cerr << "Error loading " << text.error() << '\n';
+    return kExitBadInput;
+  }
+  if (std::optional<Result<HolisticFile>> holistic = parseIfHolisticJson(text.value())) {
+    if (!*holistic) {
+      std::cerr << "Error loading " << displayName(settings.input) << ": " << holistic->error()
+                << '\n';
+      return kExitBadInput;
+    }
+    return runFitHolistic(settings, shapes.value(), holistic->value());
+  }
+  if (text.value().size() > kMaxLandmarkFileBytes) {
+    std::cerr << "Error loading " << displayName(settings.input) << ": over "
+              << byteSize(kMaxLandmarkFileBytes) << ", the limit for a landmark file\n";
+    return kExitBadInput;
+  }
+  Result<LandmarkSequence> read = parseLandmarks(text.value());
+  if (!read) {
+    std::cerr << "Error loading " << displayName(settings.input) << ": " << read.error() << '\n';
     return kExitBadInput;
   }
   const LandmarkSequence& sequence = read.value();

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 namespace handshape {
 namespace {
@@ -316,6 +317,140 @@ TEST_F(FitCli, PoseFileFitsEachDetectedHandWithSegments) {
   EXPECT_EQ(cut.exit_code, 1);
   EXPECT_NE(cut.err.find("offset "), std::string::npos) << cut.err;
   EXPECT_FALSE(std::filesystem::exists(path("cut.json")));
+}
+
+// MediaPipe Holistic JSON (tests/data/holistic/mediapipe_holistic.json: 12
+// frames of the shared recording, right hand only; tests/data/README.md) is
+// detected by its members and fitted like a .pose file. Its mirror image,
+// with the right hand moved to leftHandLandmarks and the body's sides
+// swapped, is a left-handed signer: both hands are fitted, each as its side,
+// to the same handshapes.
+const std::string kHolistic = kSource + "/tests/data/holistic/mediapipe_holistic.json";
+// A mirrored hand fitted as the other side: the same controls up to the
+// solver's convergence.
+constexpr double kMirrorControlToleranceDeg = 0.5;
+
+TEST_F(FitCli, HolisticJsonIsDetectedAndFitsBothHandsWithTheirSides) {
+  const auto fit = runCommand(kCli + " fit " + shellQuote(kHolistic) + " --compact -o " +
+                              shellQuote(path("holistic.json")));
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  EXPECT_EQ(fit.err.find("Warning"), std::string::npos) << fit.err;  // it gives the image size
+  const nlohmann::json out = readJson("holistic.json");
+  ASSERT_TRUE(out.is_object());
+  EXPECT_EQ(out["format"], "handshape-fit/1");
+  EXPECT_EQ(out["fps"], 24.0);
+  ASSERT_EQ(out["hands"].size(), 1u);
+  EXPECT_EQ(out["absent_hands"], nlohmann::json::array({"left"}));
+  const nlohmann::json& right = out["hands"][0];
+  EXPECT_EQ(right["hand"], "right");
+  EXPECT_EQ(right["hand_from"], "file");
+  EXPECT_EQ(right["component"], "rightHandLandmarks");
+  EXPECT_EQ(right["summary"]["frames"], 12);
+  EXPECT_EQ(right["summary"]["fitted"], 9);         // frames 3-11 show the hand
+  EXPECT_EQ(right["summary"]["arm"]["frames"], 9);  // the wrist angles of every fitted frame
+
+  // Standard input is detected the same way.
+  Result<std::string> text = readTextFile(kHolistic);
+  ASSERT_TRUE(text.ok()) << text.error();
+  const auto piped = runCommand(kCli + " fit - --compact", text.value());
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_NE(piped.out.find("\"component\":\"rightHandLandmarks\""), std::string::npos);
+
+  // The mirror image: x -> 1 - x, the hand and the body's sides swapped.
+  nlohmann::json both = nlohmann::json::parse(text.value());
+  for (nlohmann::json& frame : both["frames"]) {
+    for (const char* key : {"poseLandmarks", "rightHandLandmarks"})
+      if (frame.contains(key))
+        for (nlohmann::json& p : frame[key])
+          if (p.is_object()) p["x"] = 1.0 - p["x"].get<double>();
+    if (frame.contains("poseLandmarks"))
+      for (std::size_t i = 11; i <= 15; i += 2)
+        std::swap(frame["poseLandmarks"][i], frame["poseLandmarks"][i + 1]);
+    if (frame.contains("rightHandLandmarks")) {
+      frame["leftHandLandmarks"] = frame["rightHandLandmarks"];
+      frame.erase("rightHandLandmarks");
+    }
+  }
+  // Both hands: the mirror's left hand beside the original's right one.
+  nlohmann::json original = nlohmann::json::parse(text.value());
+  for (std::size_t f = 0; f < both["frames"].size(); ++f)
+    if (original["frames"][f].contains("rightHandLandmarks"))
+      both["frames"][f]["rightHandLandmarks"] = original["frames"][f]["rightHandLandmarks"];
+  // The right arm's points are the original's, the left's the mirror's:
+  // each hand keeps its own arm (the mirrored pose's left side).
+  for (std::size_t f = 0; f < both["frames"].size(); ++f)
+    if (original["frames"][f].contains("poseLandmarks"))
+      for (std::size_t i : {std::size_t{12}, std::size_t{14}, std::size_t{16}})
+        both["frames"][f]["poseLandmarks"][i] = original["frames"][f]["poseLandmarks"][i];
+  ASSERT_TRUE(writeFileAtomic(path("both.json"), both.dump()).ok());
+  const auto two = runCommand(kCli + " fit " + shellQuote(path("both.json")) + " --compact -o " +
+                              shellQuote(path("both_fit.json")));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json hands = readJson("both_fit.json");
+  ASSERT_EQ(hands["hands"].size(), 2u);
+  EXPECT_EQ(hands["absent_hands"], nlohmann::json::array());
+  const nlohmann::json& l = hands["hands"][0];
+  const nlohmann::json& r = hands["hands"][1];
+  EXPECT_EQ(l["hand"], "left");
+  EXPECT_EQ(l["component"], "leftHandLandmarks");
+  EXPECT_EQ(r["hand"], "right");
+  ASSERT_EQ(l["frames"].size(), r["frames"].size());
+  int compared = 0;
+  for (std::size_t f = 0; f < l["frames"].size(); ++f) {
+    const nlohmann::json& a = l["frames"][f];
+    const nlohmann::json& b = r["frames"][f];
+    ASSERT_EQ(a.contains("handshape"), b.contains("handshape")) << "frame " << f;
+    if (!a.contains("handshape")) continue;
+    ++compared;
+    EXPECT_EQ(a["handshape"]["hand"], "left");
+    for (const char* digit : {"thumb", "index", "middle", "ring", "pinky"})
+      for (const auto& [key, value] : b["handshape"][digit].items())
+        EXPECT_NEAR(a["handshape"][digit][key].get<double>(), value.get<double>(),
+                    kMirrorControlToleranceDeg)
+            << "frame " << f << ", " << digit << "." << key;
+    EXPECT_EQ(a["nearest"][0]["name"], b["nearest"][0]["name"]) << "frame " << f;
+    ASSERT_TRUE(a.contains("arm")) << "frame " << f;  // the left arm's wrist angles
+    EXPECT_NEAR(a["arm"]["wrist_unclamped"]["flexion"].get<double>(),
+                b["arm"]["wrist_unclamped"]["flexion"].get<double>(), kMirrorControlToleranceDeg);
+  }
+  EXPECT_EQ(compared, 9);
+}
+
+TEST_F(FitCli, BadHolisticJsonIsRefusedWithNothingWritten) {
+  Result<std::string> text = readTextFile(kHolistic);
+  ASSERT_TRUE(text.ok()) << text.error();
+  nlohmann::json value = nlohmann::json::parse(text.value());
+  value["frames"][4]["rightHandLandmarks"].erase(20);
+  ASSERT_TRUE(writeFileAtomic(path("short.json"), value.dump()).ok());
+  const auto shortened = runCommand(kCli + " fit " + shellQuote(path("short.json")) + " -o " +
+                                    shellQuote(path("short_fit.json")));
+  EXPECT_EQ(shortened.exit_code, 1);
+  EXPECT_NE(shortened.err.find("short.json: frame 4, rightHandLandmarks: expected 21 landmarks, "
+                               "got 20"),
+            std::string::npos)
+      << shortened.err;
+  EXPECT_FALSE(std::filesystem::exists(path("short_fit.json")));
+
+  // Cut in the middle: not JSON, so reported by the JSON parser with the byte.
+  ASSERT_TRUE(writeFileAtomic(path("cut.json"), text.value().substr(0, 5000)).ok());
+  const auto cut = runCommand(kCli + " fit " + shellQuote(path("cut.json")) + " -o " +
+                              shellQuote(path("cut_fit.json")));
+  EXPECT_EQ(cut.exit_code, 1);
+  EXPECT_NE(cut.err.find("byte"), std::string::npos) << cut.err;
+  EXPECT_FALSE(std::filesystem::exists(path("cut_fit.json")));
+
+  // Without the image size: fitted, with a warning that x and y are taken as
+  // one unit.
+  value = nlohmann::json::parse(text.value());
+  value.erase("width");
+  value.erase("height");
+  ASSERT_TRUE(writeFileAtomic(path("nosize.json"), value.dump()).ok());
+  const auto nosize = runCommand(kCli + " fit " + shellQuote(path("nosize.json")) + " -o " +
+                                 shellQuote(path("nosize_fit.json")));
+  EXPECT_EQ(nosize.exit_code, 0) << nosize.err;
+  EXPECT_NE(nosize.err.find("Warning: " + path("nosize.json") + " gives no image width and height"),
+            std::string::npos)
+      << nosize.err;
 }
 
 }  // namespace

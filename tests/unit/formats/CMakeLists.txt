@@ -28,3 +28,9 @@ handshape_add_test(pose_format_test pose_format_test.cpp)
 target_compile_definitions(pose_format_test PRIVATE
   HANDSHAPE_EXTERNAL_DIR="${HANDSHAPE_EXTERNAL_DIR}"
   HANDSHAPE_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+# MediaPipe Holistic JSON: tests/data/holistic/ made from the shared
+# pose-format recording, fitted as the .pose file is (hence the fitter).
+handshape_add_test(holistic_json_test holistic_json_test.cpp LIBS handshape::fitting)
+target_compile_definitions(holistic_json_test PRIVATE
+  HANDSHAPE_EXTERNAL_DIR="${HANDSHAPE_EXTERNAL_DIR}"
+  HANDSHAPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
