@@ -2,7 +2,7 @@
 # Built by the `fuzz` preset (clang, address + undefined sanitizers);
 # scripts/fuzz.sh builds and runs them.
 set(fuzz_targets handshape_json landmarks sequence bvh library lexicon_json lexicon_csv
-    request_body notation pose_format)
+    request_body notation pose_format holistic_json)
 add_custom_target(fuzzers)
 foreach(target ${fuzz_targets})
   add_executable(fuzz_${target} fuzz_${target}.cpp)

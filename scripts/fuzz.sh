@@ -12,7 +12,7 @@ seconds="${1:-30}"
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(handshape_json landmarks sequence bvh library lexicon_json lexicon_csv request_body notation pose_format)
+  targets=(handshape_json landmarks sequence bvh library lexicon_json lexicon_csv request_body notation pose_format holistic_json)
 fi
 
 cmake --preset fuzz >/dev/null

@@ -116,7 +116,7 @@ HandFits fitHand(const LandmarkSequence& hand, Side side) {
   return out;
 }
 
-TEST(HolisticJson, TestDataIsTheFirstFramesOfTheSharedRecording) {
+TEST(HolisticJson, TestDataIsFrames6To17OfTheSharedRecording) {
   HANDSHAPE_SKIP_WITHOUT_EXTERNAL_FILE(sharedPose());
   Result<PoseFile> pose = readPoseFile(sharedPose());
   ASSERT_TRUE(pose.ok()) << pose.error();
