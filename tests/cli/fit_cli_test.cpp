@@ -327,8 +327,9 @@ TEST_F(FitCli, PoseFileFitsEachDetectedHandWithSegments) {
 // to the same handshapes.
 const std::string kHolistic = kSource + "/tests/data/holistic/mediapipe_holistic.json";
 // A mirrored hand fitted as the other side: the same controls up to the
-// solver's convergence.
-constexpr double kMirrorControlToleranceDeg = 0.5;
+// solver's convergence (measured: at most 1.7e-4 degrees, the wrist's
+// flexion equal).
+constexpr double kMirrorControlToleranceDeg = 0.01;
 
 TEST_F(FitCli, HolisticJsonIsDetectedAndFitsBothHandsWithTheirSides) {
   const auto fit = runCommand(kCli + " fit " + shellQuote(kHolistic) + " --compact -o " +
