@@ -1,5 +1,5 @@
-add_executable(handshape_cli main.cpp commands.cpp library_commands.cpp export_commands.cpp
-                             render_commands.cpp fit_commands.cpp lexicon_commands.cpp
+add_executable(handshape_cli main.cpp commands.cpp pose_commands.cpp library_commands.cpp
+                             export_commands.cpp render_commands.cpp fit_commands.cpp lexicon_commands.cpp
                              notation_commands.cpp spell_commands.cpp)
 set_target_properties(handshape_cli PROPERTIES OUTPUT_NAME handshape)
 target_link_libraries(handshape_cli PRIVATE handshape::handshape handshape::contact_solver

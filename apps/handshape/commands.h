@@ -1,7 +1,9 @@
 #pragma once
-// The commands of the `handshape` tool. main.cpp parses flags into these
-// settings structs and calls one run function; each returns the exit code
-// (0 ok, 1 bad input; CLI11 returns 2 for bad usage).
+// The commands of the `handshape` tool. Each command's registration
+// (registerXCommands, cli_context.h) parses flags into these settings
+// structs and calls one run function; each returns the exit code (0 ok,
+// 1 bad input; CLI11 returns 2 for bad usage). pose and model are
+// registered by pose_commands.h.
 
 #include "handshape/model/digits.h"
 

@@ -6,10 +6,14 @@
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/mesh/bone_box_mesh.h"
 
+#include <CLI/CLI.hpp>
+
+#include "cli_context.h"
 #include "cli_util.h"
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 namespace handshape::cli {
 namespace {
@@ -227,6 +231,56 @@ int exportSequence(const ExportSettings& s, HandshapeSequence seq) {
     return fail("the animation", size.error());
   if (s.side) seq = sequenceForSide(seq, *s.side);
   return writeExport(s, *format, HandModel::standard(), &seq, nullptr);
+}
+
+void registerExportCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  struct State {
+    ExportSettings exp;
+    std::string format, hand, bvh_units = "cm", bvh_names = "model", landmarks = "mediapipe";
+    bool no_mesh = false;
+  };
+  const auto st = std::make_shared<State>();
+  ExportSettings& exp = st->exp;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "Export a handshape (or a sequence) as glTF/GLB, BVH or landmark JSON");
+  export_cmd->add_option("input", exp.input, "handshape file, - for standard input, or a name");
+  export_cmd->add_option("--sequence", exp.sequence,
+                         "handshape-sequence/1 file: export an animation");
+  export_cmd->add_option("-o,--output", exp.output, "file to write")->required();
+  export_cmd->add_option("--format", st->format, "default: from the output's extension")
+      ->check(CLI::IsMember({"glb", "gltf", "bvh", "landmarks"}));
+  export_cmd->add_option("--hand", st->hand, "override the hand")
+      ->check(CLI::IsMember({"left", "right"}));
+  export_cmd->add_option("--fps", exp.fps, "animation samples per second")->default_val(30.0);
+  export_cmd->add_flag("--no-mesh", st->no_mesh, "glTF: the skeleton only, no skinned mesh");
+  export_cmd->add_option("--bvh-units", st->bvh_units, "BVH lengths")
+      ->check(CLI::IsMember({"cm", "mm", "m"}));
+  export_cmd->add_option("--bvh-names", st->bvh_names, "BVH joint names")
+      ->check(CLI::IsMember({"model", "mixamo"}));
+  export_cmd->add_option("--landmarks-shape", st->landmarks, "landmark JSON shape")
+      ->check(CLI::IsMember({"mediapipe", "arrays", "envelope"}));
+  export_cmd->callback([&context, st] {
+    if (st->exp.input.empty() == st->exp.sequence.empty())
+      throw CLI::ValidationError("export", "give either a handshape (FILE or NAME) or --sequence");
+    context.command = [&context, st] {
+      ExportSettings& s = st->exp;
+      s.format = exportFormatFromName(st->format);
+      if (!st->hand.empty()) s.side = st->hand == "left" ? Side::Left : Side::Right;
+      s.mesh = !st->no_mesh;
+      s.bvh.units_per_mm = st->bvh_units == "mm" ? 1.0 : st->bvh_units == "m" ? 1e-3 : 0.1;
+      s.bvh.naming = st->bvh_names == "mixamo" ? BvhNaming::Mixamo : BvhNaming::Model;
+      s.landmarks_shape = st->landmarks == "arrays"     ? LandmarkShape::Arrays
+                          : st->landmarks == "envelope" ? LandmarkShape::Envelope
+                                                        : LandmarkShape::MediaPipe;
+      // Names in `export NAME` and in sequences, `export j`'s movement and the
+      // skinned hand surface: the context's (cli_context.h).
+      s.resolver = context.resolver;
+      s.movement = context.movement;
+      s.mesh_builder = context.mesh_builder;
+      return runExport(s);
+    };
+  });
 }
 
 }  // namespace handshape::cli

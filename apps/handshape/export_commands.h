@@ -9,12 +9,16 @@
 #include "handshape/mesh/skinned_mesh.h"
 #include "handshape/model/hand_model.h"
 
+#include <CLI/CLI.hpp>
+
 #include "commands.h"
 #include <functional>
 #include <optional>
 #include <string>
 
 namespace handshape::cli {
+
+struct CliContext;
 
 enum class ExportFormat { Glb, Gltf, Bvh, Landmarks };
 
@@ -33,17 +37,19 @@ struct ExportSettings {
   BvhSettings bvh;
   LandmarkShape landmarks_shape = LandmarkShape::MediaPipe;
   /// Handshape names → handshapes, for NAME inputs and named sequence keys.
-  /// main.cpp connects the handshape library here; unset, names are errors
+  /// registerExportCommands connects the
+  /// handshape library here (cli_context.h); unset, names are errors
   /// that say no library is connected. Sequence keys naming "*.json" are read
   /// as handshape files relative to the sequence file without it.
   HandshapeResolver resolver;
   /// A NAME whose letter is made by a movement (J, Z: animation/
   /// letter_movements.h) → its sequence, exported as an animation; nullopt
-  /// for any other name. main.cpp connects the library's movements here.
+  /// for any other name. registerExportCommands connects the
+  /// library's movements here.
   std::function<std::optional<HandshapeSequence>(std::string_view name)> movement;
   /// Builds the mesh the glTF skins (bound to the model's neutral pose, right
-  /// hand). Unset = the stand-in boneBoxMesh; main.cpp connects the
-  /// procedural hand mesh here.
+  /// hand). Unset = the stand-in boneBoxMesh; registerExportCommands
+  /// connects the procedural hand mesh here (cli_context.h).
   std::function<Result<SkinnedMesh>(const HandModel&)> mesh_builder;
 };
 int runExport(const ExportSettings& settings);
@@ -54,5 +60,8 @@ int exportSequence(const ExportSettings& settings, HandshapeSequence sequence);
 
 /// "glb", "gltf", "bvh", "landmarks" (and the reverse, for flags).
 std::optional<ExportFormat> exportFormatFromName(const std::string& text);
+
+/// Registers export on the app (cli_context.h).
+void registerExportCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

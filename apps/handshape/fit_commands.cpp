@@ -8,12 +8,15 @@
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/library/handshape_library.h"
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli_context.h"
 #include "cli_util.h"
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <unistd.h>
 #include <utility>
@@ -269,6 +272,60 @@ int runFit(const FitSettings& settings) {
   if (const int code = writeDocument(settings, out); code != kExitOk) return code;
   std::cerr << line << '\n';
   return kExitOk;
+}
+
+void registerFitCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  struct State {
+    FitSettings fit;
+    std::string hand, residual, palm_offsets = "tracker";
+  };
+  const auto st = std::make_shared<State>();
+  FitSettings& fit = st->fit;
+  CLI::App* fit_cmd = app.add_subcommand(
+      "fit", "Fit the controls, pose and size to hand landmarks (one frame or a sequence)");
+  fit_cmd
+      ->add_option(
+          "landmarks", fit.input,
+          "landmark JSON (MediaPipe, tfjs arrays, handshape-landmarks/1), a pose-format .pose "
+          "file (each hand fitted), or -")
+      ->required();
+  fit_cmd->add_option("-o,--output", fit.output, "write the fit here (default: standard output)");
+  fit_cmd
+      ->add_option("--hand", st->hand,
+                   "the hand the landmarks show (default: inferred; .pose: both)")
+      ->check(CLI::IsMember({"left", "right"}));
+  fit_cmd
+      ->add_option("--residual", st->residual,
+                   "compare positions, or bones by direction (default: bones for MediaPipe)")
+      ->check(CLI::IsMember({"positions", "bones"}));
+  fit_cmd
+      ->add_option("--palm-offsets", st->palm_offsets,
+                   "palm landmarks vs joint centres: tracker (default), none, or calibrate on "
+                   "this input")
+      ->check(CLI::IsMember({"tracker", "none", "calibrate"}));
+  fit_cmd->add_option("--shapes", fit.shapes,
+                      "named handshapes to rank each frame against (default: the library)");
+  fit_cmd->add_option("--nearest", fit.nearest_count, "candidates listed per frame")
+      ->default_val(3)
+      ->check(CLI::Range(1, 100));
+  fit_cmd->add_flag("!--no-arm", fit.use_arm,
+                    "ignore the arm points (elbow, shoulders): no wrist angles, H read as U");
+  fit_cmd->add_flag("--compact", fit.output_format.compact, "write one-line JSON");
+  fit_cmd->callback([&context, st] {
+    context.command = [st] {
+      FitSettings& s = st->fit;
+      if (!st->hand.empty()) s.side = st->hand == "left" ? Side::Left : Side::Right;
+      if (!st->residual.empty())
+        s.residual =
+            st->residual == "positions" ? FitResidual::Positions : FitResidual::BoneDirections;
+      using PalmOffsets = FitSettings::PalmOffsets;
+      s.palm_offsets = st->palm_offsets == "none"        ? PalmOffsets::None
+                       : st->palm_offsets == "calibrate" ? PalmOffsets::Calibrate
+                                                         : PalmOffsets::Tracker;
+      return runFit(s);
+    };
+  });
 }
 
 }  // namespace handshape::cli

@@ -1,15 +1,20 @@
 #pragma once
 // `handshape fit LANDMARKS.json [-o OUT]`: fit the model's controls, pose and
 // size to tracked hand landmarks, one frame or a sequence (docs/cli.md,
-// docs/fitting.md). main.cpp parses the flags into FitSettings.
+// docs/fitting.md). registerFitCommands parses the flags into
+// FitSettings.
 
 #include "handshape/fitting/fitter.h"
+
+#include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include <optional>
 #include <string>
 
 namespace handshape::cli {
+
+struct CliContext;
 
 struct FitSettings {
   std::string input = "-";   ///< landmark JSON (formats/landmarks.h), or "-"
@@ -44,5 +49,8 @@ struct FitSettings {
 /// Exit codes: kExitOk, kExitBadInput (unreadable or non-metric landmarks, a
 /// bad shapes file, an unwritable output).
 int runFit(const FitSettings& settings);
+
+/// Registers fit on the app (cli_context.h).
+void registerFitCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

@@ -3,8 +3,12 @@
 #include "handshape/lexicon/lexicon.h"
 #include "handshape/lexicon/lexicon_exchange.h"
 
+#include <CLI/CLI.hpp>
+
+#include "cli_context.h"
 #include "commands.h"
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <termios.h>
 #include <unistd.h>
@@ -193,6 +197,64 @@ int runLexiconFind(const LexiconFindSettings& s) {
     std::cout << r.sign_id << '\t' << r.number << '\t' << r.content.gloss << '\t'
               << r.notation.sigml << '\n';
   return kExitOk;
+}
+
+void registerLexiconCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  struct State {
+    LexiconCopySettings copy;
+    LexiconFindSettings find;
+    LexiconUserSettings user;
+  };
+  const auto st = std::make_shared<State>();
+  CLI::App* lexicon_cmd = app.add_subcommand("lexicon", "Whole-lexicon operations");
+  lexicon_cmd->require_subcommand(1);
+  CLI::App* copy_cmd = lexicon_cmd->add_subcommand(
+      "copy", "Copy a lexicon with every revision into an empty one (SQLite or PostgreSQL)");
+  copy_cmd->add_option("FROM", st->copy.from, "source: a lexicon file or a PostgreSQL URI")
+      ->required();
+  copy_cmd->add_option("TO", st->copy.to, "target, empty or new: a file or a PostgreSQL URI")
+      ->required();
+  copy_cmd->callback(
+      [&context, st] { context.command = [st] { return runLexiconCopy(st->copy); }; });
+  CLI::App* find_cmd = addLexiconFind(*lexicon_cmd, st->find);
+  find_cmd->callback(
+      [&context, st] { context.command = [st] { return runLexiconFind(st->find); }; });
+  // `handshape lexicon user ...`: accounts (docs/studio.md, "Accounts").
+  CLI::App* user_cmd =
+      lexicon_cmd->add_subcommand("user", "Manage the accounts of a lexicon (studio sign-in)");
+  user_cmd->require_subcommand(1);
+  using UserAction = LexiconUserSettings::Action;
+  LexiconUserSettings& user = st->user;
+  auto user_action = [&](const char* name, const char* help, UserAction action, bool named,
+                         bool with_role) {
+    CLI::App* cmd = user_cmd->add_subcommand(name, help);
+    cmd->add_option("--db", user.db, "the lexicon: an SQLite file or a PostgreSQL URI")
+        ->capture_default_str();
+    if (named) cmd->add_option("NAME", user.name, "the user name")->required();
+    if (with_role && action == UserAction::Add)
+      cmd->add_option("--role", user.role, "transcriber, reviewer or admin")
+          ->check(CLI::IsMember({"transcriber", "reviewer", "admin"}))
+          ->capture_default_str();
+    if (with_role && action == UserAction::Role)
+      cmd->add_option("ROLE", user.role, "transcriber, reviewer or admin")
+          ->check(CLI::IsMember({"transcriber", "reviewer", "admin"}))
+          ->required();
+    cmd->callback([&context, st, action] {
+      st->user.action = action;
+      context.command = [st] { return runLexiconUser(st->user); };
+    });
+    return cmd;
+  };
+  user_action("add", "Add a user; the password is read from standard input", UserAction::Add, true,
+              true);
+  user_action("role", "Change a user's role", UserAction::Role, true, true);
+  user_action("password", "Set a user's password (read from standard input)", UserAction::Password,
+              true, false);
+  user_action("disable", "Disable a user (no sign-in; its sessions end)", UserAction::Disable, true,
+              false);
+  user_action("enable", "Enable a disabled user", UserAction::Enable, true, false);
+  user_action("list", "List the users with their roles", UserAction::List, false, false);
 }
 
 }  // namespace handshape::cli

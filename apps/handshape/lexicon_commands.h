@@ -9,6 +9,8 @@
 
 namespace handshape::cli {
 
+struct CliContext;
+
 struct LexiconCopySettings {
   std::string from;  ///< an existing lexicon: an SQLite file or a PostgreSQL database
   std::string to;    ///< an empty (or new) lexicon
@@ -48,11 +50,13 @@ struct LexiconFindSettings {
   bool include_deleted = false;
   bool json = false;
 };
-/// Registers `find` under `handshape lexicon` (kept here so that main.cpp
-/// only calls it).
+/// Registers `find` under `handshape lexicon` (registerLexiconCommands).
 CLI::App* addLexiconFind(CLI::App& lexicon_cmd, LexiconFindSettings& settings);
 /// Exit 0 (also when nothing matches), or 1 with the reason (no such
 /// lexicon, an unknown feature value, no feature given).
 int runLexiconFind(const LexiconFindSettings& settings);
+
+/// Registers lexicon copy, find and user on the app (cli_context.h).
+void registerLexiconCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

@@ -12,10 +12,12 @@
 #include "handshape/library/validity.h"
 #include "handshape/model/hand_model.h"
 
+#include "cli_context.h"
 #include "cli_util.h"
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -529,68 +531,86 @@ int runReport(const ReportSettings& s) {
   return kExitOk;
 }
 
-LibraryCommands::LibraryCommands(CLI::App& app) {
+void registerLibraryCommands(CLI::App& app, CliContext& context) {
+  // The settings outlive this function: CLI11 writes the flags into them
+  // during the parse, and the command runs after it (cli_context.h).
+  struct State {
+    LibrarySource library;
+    ListSettings list;
+    ShowSettings show;
+    CheckCommandSettings check;
+    SolveSettings solve;
+    ReportSettings report;
+  };
+  const auto st = std::make_shared<State>();
   auto add_library = [&](CLI::App* cmd) {
-    cmd->add_option("--library", library_.files,
+    cmd->add_option("--library", st->library.files,
                     "use these handshape-library/1 files instead of the built-in library");
   };
-  list_cmd_ = app.add_subcommand("list", "List the library's handshapes: ids and names");
-  list_cmd_->add_option(
-      "--inventory", list_.inventory,
+  CLI::App* list_cmd = app.add_subcommand("list", "List the library's handshapes: ids and names");
+  list_cmd->add_option(
+      "--inventory", st->list.inventory,
       "only names of one inventory: letter, number, asl-lex, slpaa, hamnosys, common");
-  list_cmd_->add_option("--group", list_.group, "only one group: alphabet, numbers, phonological");
-  list_cmd_->add_flag("--json", list_.json, "print JSON");
-  list_cmd_->add_flag("--compact", list_.output.compact, "print one-line JSON");
-  add_library(list_cmd_);
+  list_cmd->add_option("--group", st->list.group,
+                       "only one group: alphabet, numbers, phonological");
+  list_cmd->add_flag("--json", st->list.json, "print JSON");
+  list_cmd->add_flag("--compact", st->list.output.compact, "print one-line JSON");
+  add_library(list_cmd);
 
-  show_cmd_ = app.add_subcommand("show", "Print a library handshape's handshape JSON");
-  show_cmd_->add_option("name", show_.name, "a name in any inventory (d, D, asl-lex:d)")
+  CLI::App* show_cmd = app.add_subcommand("show", "Print a library handshape's handshape JSON");
+  show_cmd->add_option("name", st->show.name, "a name in any inventory (d, D, asl-lex:d)")
       ->required();
-  show_cmd_->add_flag("--entry", show_.entry, "print the whole library entry");
-  show_cmd_->add_flag("--compact", show_.output.compact, "print one-line JSON");
-  add_library(show_cmd_);
+  show_cmd->add_flag("--entry", st->show.entry, "print the whole library entry");
+  show_cmd->add_flag("--compact", st->show.output.compact, "print one-line JSON");
+  add_library(show_cmd);
 
-  check_cmd_ = app.add_subcommand(
+  CLI::App* check_cmd = app.add_subcommand(
       "check", "Validity report of handshapes (names or files); exit 3 when one is invalid");
-  check_cmd_->add_option("targets", check_.targets, "names, or files (*.json, paths, -)");
-  check_cmd_->add_flag("--all", check_.all, "check every entry of the library");
-  check_cmd_->add_flag("--json", check_.json, "print the reports as JSON");
-  check_cmd_->add_flag("--compact", check_.output.compact, "print one-line JSON");
-  add_library(check_cmd_);
+  check_cmd->add_option("targets", st->check.targets, "names, or files (*.json, paths, -)");
+  check_cmd->add_flag("--all", st->check.all, "check every entry of the library");
+  check_cmd->add_flag("--json", st->check.json, "print the reports as JSON");
+  check_cmd->add_flag("--compact", st->check.output.compact, "print one-line JSON");
+  add_library(check_cmd);
 
-  solve_cmd_ = app.add_subcommand(
+  CLI::App* solve_cmd = app.add_subcommand(
       "solve", "Adjust controls until the declared contacts hold; exit 3 when they cannot");
-  solve_cmd_->add_option("file", solve_.input, "a library file or a handshape/1 file, - for stdin")
+  solve_cmd
+      ->add_option("file", st->solve.input, "a library file or a handshape/1 file, - for stdin")
       ->default_val("-");
-  solve_cmd_->add_option("--entry", solve_.entry, "library file: only this entry id");
-  solve_cmd_->add_option("--contact", solve_.contacts, "handshape/1 file: a contact siteA:siteB");
-  solve_cmd_->add_option("--free", solve_.free, "controls or digits the solver may change");
+  solve_cmd->add_option("--entry", st->solve.entry, "library file: only this entry id");
+  solve_cmd->add_option("--contact", st->solve.contacts, "handshape/1 file: a contact siteA:siteB");
+  solve_cmd->add_option("--free", st->solve.free, "controls or digits the solver may change");
   // Each restart is a full solve; the bound keeps a typo from running for hours.
-  solve_cmd_
-      ->add_option("--restarts", solve_.restarts,
+  solve_cmd
+      ->add_option("--restarts", st->solve.restarts,
                    "extra starts when the first solve fails (0-1000)")
       ->check(CLI::Range(0, 1000));
-  solve_cmd_->add_option("--output", solve_.output_file, "write the solved file here");
-  solve_cmd_->add_flag("--in-place", solve_.in_place, "overwrite the input file");
-  solve_cmd_->add_flag("--json", solve_.json, "print the solve report as JSON on stderr");
-  solve_cmd_->add_flag("--reformat", solve_.reformat,
-                       "library file: rewrite it in canonical form without solving");
+  solve_cmd->add_option("--output", st->solve.output_file, "write the solved file here");
+  solve_cmd->add_flag("--in-place", st->solve.in_place, "overwrite the input file");
+  solve_cmd->add_flag("--json", st->solve.json, "print the solve report as JSON on stderr");
+  solve_cmd->add_flag("--reformat", st->solve.reformat,
+                      "library file: rewrite it in canonical form without solving");
 
-  report_cmd_ = app.add_subcommand(
+  CLI::App* report_cmd = app.add_subcommand(
       "report", "Print the generated tables of docs/handshapes.md (inventory, coverage, SLPAA)");
-  report_cmd_->add_option("--update", report_.update_file,
-                          "rewrite these sections of a Markdown file instead of printing");
-  add_library(report_cmd_);
-}
+  report_cmd->add_option("--update", st->report.update_file,
+                         "rewrite these sections of a Markdown file instead of printing");
+  add_library(report_cmd);
 
-std::optional<int> LibraryCommands::run() {
-  list_.library = show_.library = check_.library = report_.library = library_;
-  if (*list_cmd_) return runList(list_);
-  if (*show_cmd_) return runShow(show_);
-  if (*check_cmd_) return runCheck(check_);
-  if (*solve_cmd_) return runSolve(solve_);
-  if (*report_cmd_) return runReport(report_);
-  return std::nullopt;
+  // --library is shared by list, show, check and report.
+  auto set = [&context, st](CLI::App* cmd, auto run_it) {
+    cmd->callback([&context, st, run_it] {
+      context.command = [st, run_it] {
+        st->list.library = st->show.library = st->check.library = st->report.library = st->library;
+        return run_it(*st);
+      };
+    });
+  };
+  set(list_cmd, [](State& s) { return runList(s.list); });
+  set(show_cmd, [](State& s) { return runShow(s.show); });
+  set(check_cmd, [](State& s) { return runCheck(s.check); });
+  set(solve_cmd, [](State& s) { return runSolve(s.solve); });
+  set(report_cmd, [](State& s) { return runReport(s.report); });
 }
 
 }  // namespace handshape::cli

@@ -21,6 +21,8 @@
 
 namespace handshape::cli {
 
+struct CliContext;
+
 /// A handshape was checked and is invalid, or a solve did not meet its contacts.
 inline constexpr int kExitCheckFailed = 3;
 
@@ -93,26 +95,7 @@ Result<Handshape> handshapeByName(const std::string& name, const LibrarySource& 
 std::optional<HandshapeSequence> movementByName(std::string_view name,
                                                 const LibrarySource& library = {});
 
-/// Registers list, show, check, solve and report on the app (main.cpp keeps
-/// one line for it) and runs the one that was parsed.
-class LibraryCommands {
- public:
-  explicit LibraryCommands(CLI::App& app);
-  /// The exit code of the library command that was parsed, or nullopt.
-  std::optional<int> run();
-
- private:
-  LibrarySource library_;
-  ListSettings list_;
-  ShowSettings show_;
-  CheckCommandSettings check_;
-  SolveSettings solve_;
-  ReportSettings report_;
-  CLI::App* list_cmd_ = nullptr;
-  CLI::App* show_cmd_ = nullptr;
-  CLI::App* check_cmd_ = nullptr;
-  CLI::App* solve_cmd_ = nullptr;
-  CLI::App* report_cmd_ = nullptr;
-};
+/// Registers list, show, check, solve and report on the app (cli_context.h).
+void registerLibraryCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

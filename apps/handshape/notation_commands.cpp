@@ -6,10 +6,12 @@
 #include "handshape/library/library_entry.h"
 #include "handshape/notation/notation.h"
 
+#include "cli_context.h"
 #include "commands.h"
 #include "library_commands.h"
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace handshape::cli {
@@ -179,45 +181,52 @@ int runFromNotation(const FromNotationSettings& s) {
   return kExitOk;
 }
 
-NotationCommands::NotationCommands(CLI::App& app) {
-  notate_cmd_ = app.add_subcommand(
+void registerNotationCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  struct State {
+    NotateSettings notate;
+    FromNotationSettings from;
+    std::string shape;
+  };
+  const auto st = std::make_shared<State>();
+  CLI::App* notate_cmd = app.add_subcommand(
       "notate", "A handshape in HamNoSys, SiGML and ASL-LEX / SLPAA features, with margins");
-  notate_cmd_->add_option("file", notate_.input, "handshape JSON file, or - for standard input")
+  notate_cmd->add_option("file", st->notate.input, "handshape JSON file, or - for standard input")
       ->default_val("-");
-  notate_cmd_->add_option("--shape", shape_, "notate a library handshape by name instead");
-  notate_cmd_->add_flag("--all", notate_.all, "notate every library handshape");
-  notate_cmd_->add_flag("--text", notate_.text, "print the short human form instead of JSON");
-  notate_cmd_->add_flag("--markdown", notate_.markdown,
-                        "with --all: the table of docs/notation.md");
-  notate_cmd_->add_flag("--compact", notate_.compact, "print one-line JSON");
-  notate_cmd_->add_option("--update", notate_.update_file,
-                          "with --all --markdown: rewrite the generated table of this file");
-  from_cmd_ = app.add_subcommand("from-notation",
-                                 "A HamNoSys or SiGML handshape to a valid handshape/1 file");
-  from_cmd_
-      ->add_option("notation", from_.notation,
+  notate_cmd->add_option("--shape", st->shape, "notate a library handshape by name instead");
+  notate_cmd->add_flag("--all", st->notate.all, "notate every library handshape");
+  notate_cmd->add_flag("--text", st->notate.text, "print the short human form instead of JSON");
+  notate_cmd->add_flag("--markdown", st->notate.markdown,
+                       "with --all: the table of docs/notation.md");
+  notate_cmd->add_flag("--compact", st->notate.compact, "print one-line JSON");
+  notate_cmd->add_option("--update", st->notate.update_file,
+                         "with --all --markdown: rewrite the generated table of this file");
+  CLI::App* from_cmd = app.add_subcommand(
+      "from-notation", "A HamNoSys or SiGML handshape to a valid handshape/1 file");
+  from_cmd
+      ->add_option("notation", st->from.notation,
                    "HamNoSys Unicode, SiGML <hamnosys_manual>, or symbol names "
                    "('hamfist hamthumbacrossmod')")
       ->required();
-  from_cmd_->add_option("-o,--output", from_.output, "handshape/1 file to write (default: -)");
-  from_cmd_->add_option("--name", from_.name, "the file's name (default: the SiGML names)");
-}
-
-std::optional<int> NotationCommands::run() {
-  if (*notate_cmd_) {
-    if (!shape_.empty()) notate_.shape = shape_;
-    if (!notate_.update_file.empty() && !notate_.markdown) {
-      std::cerr << "Error: --update needs --all --markdown\n";
-      return kExitBadInput;
-    }
-    if (notate_.markdown && !notate_.all) {
-      std::cerr << "Error: --markdown needs --all\n";
-      return kExitBadInput;
-    }
-    return runNotate(notate_);
-  }
-  if (*from_cmd_) return runFromNotation(from_);
-  return std::nullopt;
+  from_cmd->add_option("-o,--output", st->from.output, "handshape/1 file to write (default: -)");
+  from_cmd->add_option("--name", st->from.name, "the file's name (default: the SiGML names)");
+  notate_cmd->callback([&context, st] {
+    context.command = [st] {
+      NotateSettings& notate = st->notate;
+      if (!st->shape.empty()) notate.shape = st->shape;
+      if (!notate.update_file.empty() && !notate.markdown) {
+        std::cerr << "Error: --update needs --all --markdown\n";
+        return kExitBadInput;
+      }
+      if (notate.markdown && !notate.all) {
+        std::cerr << "Error: --markdown needs --all\n";
+        return kExitBadInput;
+      }
+      return runNotate(notate);
+    };
+  });
+  from_cmd->callback(
+      [&context, st] { context.command = [st] { return runFromNotation(st->from); }; });
 }
 
 }  // namespace handshape::cli

@@ -10,6 +10,8 @@
 
 namespace handshape::cli {
 
+struct CliContext;
+
 struct NotateSettings {
   std::string input = "-";           ///< a handshape/1 file, or - for standard input
   std::optional<std::string> shape;  ///< a library handshape by name instead
@@ -31,19 +33,7 @@ struct FromNotationSettings {
 /// validity rule the hand fails.
 int runFromNotation(const FromNotationSettings& settings);
 
-/// Registers notate and from-notation (main.cpp keeps one line for it).
-class NotationCommands {
- public:
-  explicit NotationCommands(CLI::App& app);
-  /// The exit code of the command that was parsed, or nullopt.
-  std::optional<int> run();
-
- private:
-  NotateSettings notate_;
-  FromNotationSettings from_;
-  std::string shape_;
-  CLI::App* notate_cmd_ = nullptr;
-  CLI::App* from_cmd_ = nullptr;
-};
+/// Registers notate and from-notation on the app (cli_context.h).
+void registerNotationCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

@@ -8,13 +8,18 @@
 #include "handshape/render/hand_renderer.h"
 #include "handshape/render/video.h"
 
+#include <CLI/CLI.hpp>
+
+#include "cli_context.h"
 #include "library_commands.h"
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 namespace handshape::cli {
 namespace {
@@ -367,6 +372,102 @@ int runChart(const ChartSettings& settings) {
     return kExitBadInput;
   }
   return kExitOk;
+}
+
+namespace {
+// Finite angles only: CLI11 reads "nan" and "inf" as numbers, and an orbit
+// camera at NaN degrees draws nothing.
+const CLI::Validator kFiniteDegrees(
+    [](const std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !std::isfinite(v))
+        return "expected a finite number of degrees, got " + text;
+      return {};
+    },
+    "DEGREES");
+}  // namespace
+
+void registerRenderCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  struct State {
+    RenderSettings render;
+    ChartSettings chart;
+    std::string render_view = "signer", render_hand, chart_view = "signer", chart_hand;
+    bool render_no_caption = false;
+  };
+  const auto st = std::make_shared<State>();
+  RenderSettings& render = st->render;
+  ChartSettings& chart = st->chart;
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "Render a handshape to a PNG image, or a sequence to a video (.mp4, .gif, PNGs)");
+  render_cmd->add_option("shape", render.shape,
+                         "handshape file (.json, - for stdin) or library name");
+  render_cmd->add_option("--sequence", render.sequence,
+                         "handshape-sequence/1 file: render an animation instead");
+  render_cmd->add_option("--fps", render.fps, "animation frames per second (--sequence)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 240.0));
+  render_cmd->add_flag("--no-caption", st->render_no_caption,
+                       "--sequence: no caption of the current letter");
+  render_cmd
+      ->add_option("-o,--output", render.output,
+                   "PNG file to write; with --sequence .mp4, .gif or a directory of PNGs")
+      ->required();
+  // Both commands turn the parsed strings into settings the same way.
+  auto finish = [](State& s) {
+    s.render.image.view.view = parseView(s.render_view).value();  // checked by IsMember
+    s.chart.image.view.view = parseView(s.chart_view).value();
+    if (!s.render_hand.empty())
+      s.render.image.side = s.render_hand == "left" ? Side::Left : Side::Right;
+    s.render.caption = !s.render_no_caption;
+    if (!s.chart_hand.empty())
+      s.chart.image.side = s.chart_hand == "left" ? Side::Left : Side::Right;
+  };
+  render_cmd->callback([&context, st, finish] {
+    if (st->render.shape.empty() == st->render.sequence.empty())
+      throw CLI::ValidationError("render", "give either a handshape (FILE or NAME) or --sequence");
+    context.command = [st, finish] {
+      finish(*st);
+      return runRender(st->render);
+    };
+  });
+  const auto views = CLI::IsMember({"signer", "palm", "back", "side", "orbit"});
+  render_cmd->add_option("--view", st->render_view, "signer, palm, back, side or orbit")
+      ->default_val("signer")
+      ->check(views);
+  render_cmd
+      ->add_option("--azimuth", render.image.view.azimuth_deg,
+                   "orbit: degrees from the palm toward the thumb side")
+      ->check(kFiniteDegrees);
+  render_cmd
+      ->add_option("--elevation", render.image.view.elevation_deg,
+                   "orbit: degrees above the hand's centre")
+      ->check(kFiniteDegrees);
+  render_cmd->add_option("--size", render.image.size, "image size in pixels (square)")
+      ->default_val(512);
+  render_cmd->add_option("--hand", st->render_hand, "override the file's hand")
+      ->check(CLI::IsMember({"left", "right"}));
+  render_cmd->add_option("--landmarks", render.landmarks,
+                         "also write the 21 landmarks projected by the same camera (JSON)");
+  CLI::App* chart_cmd =
+      app.add_subcommand("chart", "Render a labelled grid of handshapes to a PNG image");
+  chart_cmd->add_option("-o,--output", chart.output, "PNG file to write")->required();
+  chart_cmd->add_option("--dir", chart.dir, "chart the handshape files in this folder");
+  chart_cmd->add_option("--filter", chart.filter, "only shapes whose id or name contains this");
+  chart_cmd->add_option("--view", st->chart_view, "signer, palm, back, side or orbit")
+      ->default_val("signer")
+      ->check(views);
+  chart_cmd->add_option("--size", chart.image.size, "pixels per handshape")->default_val(224);
+  chart_cmd->add_option("--columns", chart.columns, "columns (default: about square)");
+  chart_cmd->add_option("--hand", st->chart_hand, "draw every shape with this hand")
+      ->check(CLI::IsMember({"left", "right"}));
+  chart_cmd->callback([&context, st, finish] {
+    context.command = [st, finish] {
+      finish(*st);
+      return runChart(st->chart);
+    };
+  });
 }
 
 }  // namespace handshape::cli

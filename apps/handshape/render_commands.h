@@ -5,6 +5,8 @@
 #include "handshape/formats/handshape_json.h"
 #include "handshape/render/camera.h"
 
+#include <CLI/CLI.hpp>
+
 #include "commands.h"
 #include <functional>
 #include <optional>
@@ -14,6 +16,8 @@
 #include <vector>
 
 namespace handshape::cli {
+
+struct CliContext;
 
 /// Named handshapes, for `render NAME` and a `chart` without --dir. The
 /// built-in handshape library provides them (handshapeCatalog()); a catalog
@@ -56,5 +60,8 @@ struct ChartSettings {
   ImageSettings image{.view = kCloseUpView, .size = 224, .side = std::nullopt};
 };
 int runChart(const ChartSettings& settings);
+
+/// Registers render and chart on the app (cli_context.h).
+void registerRenderCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

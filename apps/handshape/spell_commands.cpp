@@ -2,9 +2,13 @@
 
 #include "handshape/core/file_io.h"
 
+#include <CLI/CLI.hpp>
+
+#include "cli_context.h"
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace handshape::cli {
@@ -123,6 +127,68 @@ int runSpell(const SpellCommandSettings& s) {
               << fixed(sp.sequence.duration(), 2) << " s (" << sp.sequence.keys.size() << " keys, "
               << waypoints << " waypoints) to " << s.exp.output << '\n';
   return code;
+}
+
+void registerSpellCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  struct State {
+    SpellCommandSettings spl;
+    std::string format, hand;
+    bool straight = false, no_mesh = false;
+  };
+  const auto st = std::make_shared<State>();
+  SpellCommandSettings& spl = st->spl;
+  spl.exp.fps = 60.0;
+  CLI::App* spell_cmd = app.add_subcommand(
+      "spell", "Fingerspell text (A-Z, 0-9) as an animation: sequence JSON, GLB, BVH or landmarks");
+  spell_cmd->add_option("text", spl.text, "the letters and digits to spell");
+  spell_cmd->add_option("-o,--output", spl.exp.output,
+                        ".json sequence, .landmarks.json, .glb, .gltf or .bvh");
+  spell_cmd->add_option("--format", st->format, "default: from the output's extension")
+      ->check(CLI::IsMember({"sequence", "landmarks", "glb", "gltf", "bvh"}));
+  spell_cmd->add_option("--rate", spl.spell.letters_per_second, "letters per second")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 20.0));
+  spell_cmd
+      ->add_option("--hold", spl.spell.hold_fraction,
+                   "fraction of each letter's time spent holding it, (0, 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 0.99));
+  spell_cmd->add_option("--final-hold", spl.spell.final_hold_s, "seconds the last letter is held")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
+  spell_cmd
+      ->add_option("--double-relax", spl.spell.double_letter_relax,
+                   "double letters: how far the hand relaxes between the two, [0, 1]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  spell_cmd->add_option("--hand", st->hand, "the spelling hand")
+      ->check(CLI::IsMember({"left", "right"}));
+  spell_cmd->add_option("--fps", spl.exp.fps, "animation samples per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, kMaxAnimationFps));
+  spell_cmd->add_flag("--straight", st->straight,
+                      "no planning: the holds joined by smooth interpolation (the baseline)");
+  spell_cmd->add_flag("--no-mesh", st->no_mesh, "glTF: the skeleton only, no skinned mesh");
+  spell_cmd->add_flag("--report", spl.report,
+                      "print the all-letter-pairs report (Markdown) instead of spelling");
+  spell_cmd->callback([&context, st] {
+    if (!st->spl.report && (st->spl.text.empty() || st->spl.exp.output.empty()))
+      throw CLI::ValidationError("spell", "give TEXT and -o FILE (or --report)");
+    context.command = [&context, st] {
+      SpellCommandSettings& s = st->spl;
+      if (st->format == "sequence")
+        s.output = SpellOutput::Sequence;
+      else if (!st->format.empty())
+        s.exp.format = exportFormatFromName(st->format);
+      if (!st->hand.empty())
+        s.spell.side = s.exp.side.emplace(st->hand == "left" ? Side::Left : Side::Right);
+      s.spell.plan = !st->straight;
+      s.exp.mesh = !st->no_mesh;
+      s.exp.mesh_builder = context.mesh_builder;  // the skinned hand surface (cli_context.h)
+      return runSpell(s);
+    };
+  });
 }
 
 }  // namespace handshape::cli

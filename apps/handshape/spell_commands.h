@@ -5,11 +5,15 @@
 
 #include "handshape/animation/fingerspelling.h"
 
+#include <CLI/CLI.hpp>
+
 #include "export_commands.h"
 #include <optional>
 #include <string>
 
 namespace handshape::cli {
+
+struct CliContext;
 
 /// What `spell` writes: the sequence file itself, or an export.
 enum class SpellOutput { Sequence, Export };
@@ -28,5 +32,8 @@ struct SpellCommandSettings {
   bool report = false;
 };
 int runSpell(const SpellCommandSettings& settings);
+
+/// Registers spell on the app (cli_context.h).
+void registerSpellCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli

@@ -13,6 +13,9 @@
 #include "handshape/render/image.h"
 #include "handshape/studio/studio_server.h"
 
+#include <CLI/CLI.hpp>
+
+#include "cli_context.h"
 #include "commands.h"
 #include <algorithm>
 #include <atomic>
@@ -21,6 +24,7 @@
 #include <csignal>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -264,6 +268,39 @@ int runStudio(const StudioCommandSettings& settings) {
   server.stop();
   std::cout << "Stopped." << std::endl;
   return kExitOk;
+}
+
+void registerStudioCommands(CLI::App& app, CliContext& context) {
+  // Filled during the parse, read when the command runs (cli_context.h).
+  const auto studio = std::make_shared<StudioCommandSettings>();
+  CLI::App* studio_cmd = app.add_subcommand(
+      "studio", "Serve the transcription studio: shape hands in the browser, save signs");
+  studio_cmd
+      ->add_option("--db", studio->db,
+                   "the lexicon: an SQLite file (created if missing) or a PostgreSQL database "
+                   "(postgresql://... or host=... dbname=...)")
+      ->capture_default_str();
+  studio_cmd
+      ->add_option("--db-connections", studio->db_connections,
+                   "PostgreSQL: the most connections this studio opens")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  studio_cmd->add_option("--port", studio->port, "port; 0 picks a free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  studio_cmd->add_option("--host", studio->host, "address to bind (0.0.0.0: every interface)")
+      ->capture_default_str();
+  studio_cmd->add_flag("!--no-seed", studio->seed,
+                       "do not fill a new lexicon with the library handshapes");
+  studio_cmd->add_flag("--accounts", studio->accounts,
+                       "require sign-in (always on beyond loopback and on PostgreSQL)");
+  studio_cmd->add_option("--web-root", studio->web_root,
+                         "serve the page from this directory instead of the built-in files");
+  studio_cmd->add_option("--hamnosys-font", studio->hamnosys_font,
+                         "the HamNoSysUnicode.ttf the notation panel writes glyphs in (default: "
+                         "texlive-fonts-extra's, when installed)");
+  studio_cmd->callback(
+      [&context, studio] { context.command = [studio] { return runStudio(*studio); }; });
 }
 
 }  // namespace handshape::cli

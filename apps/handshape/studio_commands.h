@@ -1,9 +1,13 @@
 #pragma once
 // `handshape studio`: the transcription studio (docs/studio.md).
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace handshape::cli {
+
+struct CliContext;
 
 struct StudioCommandSettings {
   /// The lexicon: an SQLite file (created if missing) or a PostgreSQL database
@@ -25,5 +29,8 @@ struct StudioCommandSettings {
 /// Serves until SIGINT or SIGTERM. Exit code 0 after a clean stop, 1 when the
 /// lexicon cannot be opened or the port cannot be bound.
 int runStudio(const StudioCommandSettings& settings);
+
+/// Registers studio on the app (cli_context.h).
+void registerStudioCommands(CLI::App& app, CliContext& context);
 
 }  // namespace handshape::cli
