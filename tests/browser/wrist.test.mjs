@@ -257,7 +257,9 @@ describe('the studio\'s wrist and forearm', () => {
     assert.ok(seededB, 'the seeded B');
     assert.equal(seededB.dominant.orientation, undefined);
     await page.locator(`#sign-results li[data-sign="${seededB.sign}"]`).getByRole('button', { name: 'Open' }).click();
-    await page.waitForFunction(() => /^Opened /.test(document.getElementById('status').textContent));
+    // (The status still says "Opened WRIST-TEST" until B is open.)
+    await page.waitForFunction(gloss => document.getElementById('status').textContent === `Opened ${gloss}`,
+                               seededB.gloss);
     assert.equal(await page.inputValue('#ori-fingers'), 'up');
     assert.equal(await page.inputValue('#ori-palm'), 'forward');
     assert.equal(await num(page, 'flexion'), 0);
