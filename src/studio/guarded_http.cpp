@@ -28,6 +28,12 @@ using std::chrono::milliseconds;
 // for: the connection is answered 503 and closed without being read.
 thread_local bool t_refuse = false;
 
+// Set on a worker while it counts as working: from taking a connection until
+// just before that connection's socket is closed (Pool::release), so a client
+// that sends its next connection as soon as it sees the close never finds the
+// worker still counted busy.
+thread_local bool t_working = false;
+
 // How often a waiting worker looks again at the deadlines and at whether
 // others wait for it.
 constexpr milliseconds kSlice{100};
@@ -263,6 +269,16 @@ class GuardedServer::Pool final : public httplib::TaskQueue {
     t_refuse = false;
   }
 
+  /// The connection this worker serves is about to be closed: the worker is
+  /// free from now on, though it still has to return from the job.
+  void release() {
+    if (!t_working) return;
+    std::lock_guard lock(mutex_);
+    t_working = false;
+    --working_;
+    update();
+  }
+
   void shutdown() override {
     {
       std::lock_guard lock(mutex_);
@@ -284,12 +300,11 @@ class GuardedServer::Pool final : public httplib::TaskQueue {
         fn = std::move(jobs_.front());
         jobs_.pop_front();
         ++working_;
+        t_working = true;
         update();
       }
       fn();
-      std::lock_guard lock(mutex_);
-      --working_;
-      update();
+      release();  // when the job did not release it itself
     }
   }
   // Under mutex_.
@@ -306,7 +321,10 @@ class GuardedServer::Pool final : public httplib::TaskQueue {
 };
 
 GuardedServer::GuardedServer(ConnectionLimits limits) : limits_(limits) {
-  new_task_queue = [this] { return new Pool(*this); };
+  new_task_queue = [this] {
+    pool_ = new Pool(*this);
+    return pool_;
+  };
 }
 
 bool GuardedServer::process_and_close_socket(socket_t sock) {
@@ -331,6 +349,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     stream.endRequest();
     if (!ok || closed || stream.timedOut()) break;
   }
+  if (pool_ != nullptr) pool_->release();
   closeSocket(sock);
   return ok;
 }

@@ -51,6 +51,8 @@ class GuardedServer : public httplib::Server {
   ConnectionLimits limits_;
   // True while a connection waits for a worker and none is free.
   std::atomic<bool> busy_{false};
+  // The worker pool httplib made through new_task_queue (it owns it).
+  Pool* pool_ = nullptr;
 };
 
 }  // namespace handshape::studio_detail
