@@ -55,7 +55,7 @@ set_source_files_properties(skinning/skinning.cpp PROPERTIES COMPILE_OPTIONS "-f
 # contact solver, so the core library and the WebAssembly build need no Ceres.
 # No public header includes Ceres.
 add_library(handshape_fitting fitting/fitter.cpp fitting/nearest_handshape.cpp fitting/arm.cpp
-                              fitting/fit_json.cpp)
+                              fitting/fit_json.cpp fitting/observations.cpp)
 add_library(handshape::fitting ALIAS handshape_fitting)
 target_link_libraries(handshape_fitting PUBLIC handshape::handshape PRIVATE Ceres::ceres)
 handshape_set_warnings(handshape_fitting)

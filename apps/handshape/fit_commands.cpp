@@ -3,6 +3,7 @@
 #include "handshape/core/file_io.h"
 #include "handshape/fitting/fit_json.h"
 #include "handshape/fitting/nearest_handshape.h"
+#include "handshape/fitting/observations.h"
 #include "handshape/formats/holistic_json.h"
 #include "handshape/formats/landmarks.h"
 #include "handshape/formats/pose_format.h"
@@ -28,34 +29,6 @@ namespace handshape::cli {
 namespace {
 
 constexpr std::size_t kMaxShapesFileBytes = 16 * kMiB;
-
-// Landmark frames in mm with weights: a present point weighs its confidence.
-std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence, bool use_arm) {
-  const double to_mm = sequence.units == LandmarkUnits::WorldMetres ? 1000.0 : 1.0;
-  std::vector<ObservedLandmarks> out;
-  out.reserve(sequence.frames.size());
-  for (const LandmarkFrame& f : sequence.frames) {
-    ObservedLandmarks o;
-    for (std::size_t i = 0; i < kLandmarkCount; ++i) {
-      o.weights[i] = f.present[i] ? std::clamp(f.confidence[i], 0.0, 1.0) : 0.0;
-      o.positions_mm[i] = f.present[i] ? Vec3(to_mm * f.points[i]) : Vec3::Zero();
-    }
-    if (use_arm && f.arm && f.arm->any()) {
-      ObservedArm arm;
-      for (const auto& [from, to] :
-           {std::pair<const ArmPoint*, ObservedArmPoint*>{&f.arm->elbow, &arm.elbow},
-            {&f.arm->shoulder, &arm.shoulder},
-            {&f.arm->other_shoulder, &arm.other_shoulder}}) {
-        if (!from->present()) continue;
-        to->position_mm = to_mm * from->position;
-        to->weight = std::clamp(from->confidence, 0.0, 1.0);
-      }
-      o.arm = arm;
-    }
-    out.push_back(o);
-  }
-  return out;
-}
 
 void drawProgress(std::size_t done, std::size_t total) {
   constexpr int kWidth = 40;
@@ -101,7 +74,7 @@ FitRecord fitHand(const LandmarkSequence& sequence, const FitSettings& settings,
                   const std::vector<NamedHandshape>& shapes, std::optional<Side> side,
                   std::string& summary_line) {
   const HandModel& model = HandModel::standard();
-  const std::vector<ObservedLandmarks> frames = observations(sequence, settings.use_arm);
+  const std::vector<ObservedLandmarks> frames = observedLandmarks(sequence, settings.use_arm);
   // The model's own millimetres are joint centres; everything else a reader
   // gives is MediaPipe's skeleton (docs/fitting.md, "Landmark conventions").
   FitOptions options =

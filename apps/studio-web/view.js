@@ -81,7 +81,6 @@ export class HandView {
   /// sky/ground ambient about the view's up. three.js's diffuse term divides
   /// by pi where the native shader does not, hence the factor pi.
   light(look) {
-    this.look = look;
     const gradient = document.createElement('canvas');
     gradient.width = 1;
     gradient.height = 64;
@@ -307,7 +306,6 @@ export class HandView {
     const d = 400, t = this.controls.target;
     const dir = [...(VIEW_DIRECTIONS[name] || VIEW_DIRECTIONS.viewer)];
     if (this.left) dir[1] = -dir[1];
-    this.viewName = name;
     const v = new THREE.Vector3(...dir).normalize().multiplyScalar(d);
     this.camera.up.set(...(name === 'top' ? [-1, 0, 0] : [0, 0, 1]));
     this.camera.position.copy(t).add(v);

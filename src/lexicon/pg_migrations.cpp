@@ -134,11 +134,22 @@ Status fail(PGconn* conn, const PgResult& r, const std::string& what) {
   return Error{what + ": " + pgMessage(conn, r)};
 }
 
-// Migration 2's backfill: the rows written at version 1 get their folded gloss.
-Status backfillGlossKeys(PGconn* conn) {
+// Runs a migration's backfill of existing revisions with their append-only
+// update trigger lifted, in the migration's transaction (nothing else writes
+// meanwhile: the migrations hold kMigrationLock).
+Status withRevisionUpdates(PGconn* conn, const std::string& what, Status (*backfill)(PGconn*)) {
   PgResult disable =
       pgExec(conn, "ALTER TABLE revisions DISABLE TRIGGER revisions_append_only_update");
-  if (!pgOk(disable)) return fail(conn, disable, "migration 2");
+  if (!pgOk(disable)) return fail(conn, disable, what);
+  if (Status s = backfill(conn); !s) return s;
+  PgResult enable =
+      pgExec(conn, "ALTER TABLE revisions ENABLE TRIGGER revisions_append_only_update");
+  if (!pgOk(enable)) return fail(conn, enable, what);
+  return Ok{};
+}
+
+// Migration 2's backfill: the rows written at version 1 get their folded gloss.
+Status backfillGlossKeys(PGconn* conn) {
   PgResult rows = pgExec(conn, "SELECT id, gloss FROM revisions");
   if (!pgOk(rows)) return fail(conn, rows, "migration 2");
   for (int i = 0; i < PQntuples(rows.get()); ++i) {
@@ -146,9 +157,6 @@ Status backfillGlossKeys(PGconn* conn) {
                           {PQgetvalue(rows.get(), i, 0), foldGloss(PQgetvalue(rows.get(), i, 1))});
     if (!pgOk(set)) return fail(conn, set, "migration 2");
   }
-  PgResult enable =
-      pgExec(conn, "ALTER TABLE revisions ENABLE TRIGGER revisions_append_only_update");
-  if (!pgOk(enable)) return fail(conn, enable, "migration 2");
   return Ok{};
 }
 
@@ -156,9 +164,6 @@ Status backfillGlossKeys(PGconn* conn) {
 // dominant hand. A row whose handshape does not parse keeps NULLs and reads
 // as corrupt, as it already did.
 Status backfillNotation(PGconn* conn) {
-  PgResult disable =
-      pgExec(conn, "ALTER TABLE revisions DISABLE TRIGGER revisions_append_only_update");
-  if (!pgOk(disable)) return fail(conn, disable, "migration 4");
   PgResult rows = pgExec(conn, "SELECT id, dominant, non_dominant FROM revisions");
   if (!pgOk(rows)) return fail(conn, rows, "migration 4");
   std::string set_sql = "UPDATE revisions SET ";
@@ -186,9 +191,6 @@ Status backfillNotation(PGconn* conn) {
     PgResult set = pgExec(conn, set_sql, params);
     if (!pgOk(set)) return fail(conn, set, "migration 4");
   }
-  PgResult enable =
-      pgExec(conn, "ALTER TABLE revisions ENABLE TRIGGER revisions_append_only_update");
-  if (!pgOk(enable)) return fail(conn, enable, "migration 4");
   return Ok{};
 }
 
@@ -252,10 +254,12 @@ Status pgMigrate(PGconn* conn, int target, bool create) {
     const std::string what = "migration " + std::to_string(next);
     PgResult step = pgExec(conn, kPgMigrations[static_cast<std::size_t>(next - 1)]);
     if (!pgOk(step)) return fail(conn, step, what);
-    if (next == 2)
-      if (Status s = backfillGlossKeys(conn); !s) return s;
-    if (next == 4)
-      if (Status s = backfillNotation(conn); !s) return s;
+    // The migrations whose new columns existing rows must fill.
+    Status (*backfill)(PGconn*) = next == 2   ? backfillGlossKeys
+                                  : next == 4 ? backfillNotation
+                                              : nullptr;
+    if (backfill != nullptr)
+      if (Status s = withRevisionUpdates(conn, what, backfill); !s) return s;
     PgResult bump = pgExec(conn, "UPDATE lexicon_schema SET version = $1", {std::to_string(next)});
     if (!pgOk(bump)) return fail(conn, bump, what);
     rollback.armed = false;

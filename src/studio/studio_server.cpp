@@ -743,24 +743,26 @@ struct StudioServer::Impl {
       text("thumb_position", &nq.thumb_position);
       flag("spread", &nq.spread);
       flag("thumb_contact", &nq.thumb_contact);
-      if (by_notation) {
-        if (req.has_param("q"))
-          return sendError(res, 400, "q: a gloss search cannot be combined with notation features");
-        nq.limit = queryInt(req, "limit", 50, 1, 1000);
-        nq.offset = queryInt(req, "offset", 0, 0, 1'000'000'000);
-        nq.include_deleted = queryBool(req, "include_deleted");
-        LexiconResult<std::vector<Revision>> r = lexicon.findByNotation(nq);
-        if (!r) return sendFailure(res, r);
-        json signs = json::array();
-        for (const Revision& rev : r.value()) signs.push_back(revisionToJson(rev));
-        return sendJson(res, 200, {{"signs", signs}});
-      }
-      GlossQuery q;
-      q.text = req.get_param_value("q");
-      q.limit = queryInt(req, "limit", 50, 1, 1000);
-      q.offset = queryInt(req, "offset", 0, 0, 1'000'000'000);
-      q.include_deleted = queryBool(req, "include_deleted");
-      LexiconResult<std::vector<Revision>> r = lexicon.findByGloss(q);
+      if (by_notation && req.has_param("q"))
+        return sendError(res, 400, "q: a gloss search cannot be combined with notation features");
+      // Paging is the same for both searches.
+      const int limit = queryInt(req, "limit", 50, 1, 1000);
+      const int offset = queryInt(req, "offset", 0, 0, 1'000'000'000);
+      const bool include_deleted = queryBool(req, "include_deleted");
+      LexiconResult<std::vector<Revision>> r = [&] {
+        if (by_notation) {
+          nq.limit = limit;
+          nq.offset = offset;
+          nq.include_deleted = include_deleted;
+          return lexicon.findByNotation(nq);
+        }
+        GlossQuery q;
+        q.text = req.get_param_value("q");
+        q.limit = limit;
+        q.offset = offset;
+        q.include_deleted = include_deleted;
+        return lexicon.findByGloss(q);
+      }();
       if (!r) return sendFailure(res, r);
       json signs = json::array();
       for (const Revision& rev : r.value()) signs.push_back(revisionToJson(rev));

@@ -7,10 +7,10 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { launchBrowser, openStudio, startStudio } from './browser.mjs';
-import { typeControl } from './page_helpers.mjs';
+import { openStudio, startStudio } from './browser.mjs';
+import { studioAndBrowser, typeControl } from './page_helpers.mjs';
 
 const CLI = process.env.HANDSHAPE_CLI;
 if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
@@ -44,20 +44,12 @@ const DEBIAN_FONT = '/usr/share/texlive/texmf-dist/fonts/truetype/public/hamnosy
 const FONT = process.env.HANDSHAPE_HAMNOSYS_FONT || (fs.existsSync(DEBIAN_FONT) ? DEBIAN_FONT : '');
 
 describe('the notation panel', () => {
-  let studio, browser;
-  before(async () => {
-    studio = await startStudio(CLI);
-    browser = await launchBrowser();
-  });
-  after(async () => {
-    await browser?.close();
-    await studio?.stop();
-  });
+  const env = studioAndBrowser(CLI);
 
   test('shows the CLI notation of the hand on screen and follows a moved control', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const first = await panel(page);
-    const native = cliNotate(studio.dir, first.handshape);
+    const native = cliNotate(env.studio.dir, first.handshape);
     assert.equal(first.sigml, native.hamnosys.symbols.join(' '));
     assert.equal(first.names, first.sigml);
     assert.equal(first.hamnosys, native.hamnosys.unicode);
@@ -72,7 +64,7 @@ describe('the notation panel', () => {
                                first.sigml, { timeout: 10000 });
     const moved = await panel(page);
     assert.notEqual(moved.sigml, first.sigml);
-    const nativeMoved = cliNotate(studio.dir, moved.handshape);
+    const nativeMoved = cliNotate(env.studio.dir, moved.handshape);
     assert.equal(moved.sigml, nativeMoved.hamnosys.symbols.join(' '));
     assert.equal(moved.hamnosys, nativeMoved.hamnosys.unicode);
     assert.equal(nativeMoved.phonology.asl_lex.selected_fingers, 'i');
@@ -88,7 +80,7 @@ describe('the notation panel', () => {
   test('writes the HamNoSys glyphs in the served font', { skip: !FONT && 'no HamNoSysUnicode.ttf (set HANDSHAPE_HAMNOSYS_FONT)' }, async () => {
     const fontStudio = await startStudio(CLI, { args: ['--hamnosys-font', FONT] });
     try {
-      const page = await openStudio(browser.context, fontStudio.url);
+      const page = await openStudio(env.browser.context, fontStudio.url);
       await page.waitForFunction(() => document.getElementById('notation-panel').dataset.font === 'ready',
                                  null, { timeout: 15000 });
       const shown = await page.evaluate(async () => {

@@ -1,5 +1,25 @@
 // What the studio's browser tests read and do on the page, shared by
 // studio.test.mjs, wrist.test.mjs and notation.test.mjs.
+import { after, before } from 'node:test';
+
+import { launchBrowser, startStudio } from './browser.mjs';
+
+/// A studio (`cli` on a fresh lexicon) and a browser for the tests of the
+/// enclosing describe(): started before its first test, stopped after its
+/// last. The returned object's `studio` and `browser` are set by then; a test
+/// may replace `studio` (a restart), and the new one is the one stopped.
+export function studioAndBrowser(cli) {
+  const env = { studio: null, browser: null };
+  before(async () => {
+    env.studio = await startStudio(cli);
+    env.browser = await launchBrowser();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.studio?.stop();
+  });
+  return env;
+}
 
 /// The share of pixels that differ (by more than 24 in the sum of R, G, B)
 /// between two PNG screenshots of the same size, decoded in the page (no

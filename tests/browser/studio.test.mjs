@@ -4,10 +4,10 @@
 // the hand change, start from a library handshape, save a sign, reload and
 // find it, restore an older revision, restart the studio and find it again.
 import assert from 'node:assert/strict';
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { launchBrowser, openStudio, startStudio } from './browser.mjs';
-import { controlValue, differingFraction, shot, typeControl } from './page_helpers.mjs';
+import { openStudio, startStudio } from './browser.mjs';
+import { controlValue, differingFraction, shot, studioAndBrowser, typeControl } from './page_helpers.mjs';
 
 const CLI = process.env.HANDSHAPE_CLI;
 if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
@@ -49,18 +49,10 @@ const M_SHAPE = {
 };
 
 describe('handshape studio in the browser', () => {
-  let studio, browser;
-  before(async () => {
-    studio = await startStudio(CLI);
-    browser = await launchBrowser();
-  });
-  after(async () => {
-    await browser?.close();
-    await studio?.stop();
-  });
+  const env = studioAndBrowser(CLI);
 
   test('loads the page with the model, the 16 controls and a rendered hand', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     // The 16 controls of the digits, and the wrist's 3 (wrist.test.mjs).
     assert.equal(await page.locator('#controls fieldset:not(.wrist) input[type=range]').count(), 16);
     assert.equal(await page.locator('#wrist-controls input[type=range]').count(), 3);
@@ -87,7 +79,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('each control explains itself on focus and hover; Bend shows its 90° phase mark', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     await page.mouse.move(700, 5);  // over nothing that explains
     const explain = page.locator('#exp-index-bend');
     assert.equal(await explain.isVisible(), false, 'hidden until asked for');
@@ -137,7 +129,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('one-step presets: a finger closed, curved or straight; the thumb across, beside or out', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     // Each preset is the library's own: a finger as the index of A (closed),
     // C (curved) and B (straight); the thumb as in B (across) and 5 (out).
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
@@ -174,7 +166,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('the library picker: signer names grouped, T first, 16 in view, nothing sideways', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
     const list = page.locator('#library-list');
     const names = await list.locator('button .name').allTextContents();
@@ -233,7 +225,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('moving a slider changes the hand; undo brings the same picture back', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const before = await shot(page);
     // Keyboard: focus the index finger's Bend slider and press End (its maximum).
     await page.focus('#ctl-index-bend');
@@ -260,7 +252,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('Ctrl+Z on a focused slider undoes at once; New sign closes the open sign', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     await page.focus('#ctl-middle-bend');
     await page.keyboard.press('End');
     assert.equal(await controlValue(page, 'middle.bend'), 210);
@@ -285,7 +277,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('leaving with unsaved changes asks first; with none it does not', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const unsaved = () => page.evaluate(async () => (await window.studio).unsaved());
     assert.equal(await unsaved(), false, 'the starting hand is nothing to lose');
     const question = new Promise(resolve => page.on('dialog', d => { resolve(d.type()); d.accept(); }));
@@ -296,7 +288,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('the left hand is the mirror image, and camera presets move the view', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const right = await shot(page);
     await page.check('input[name=hand][value=left]');
     const left = await shot(page);
@@ -313,7 +305,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('a picked handshape is framed: a fist fills the view as a flat hand does', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     // The hand's share of the canvas: pixels that are not the background.
     const coverage = () => page.evaluate(async () => {
       await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
@@ -350,7 +342,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test("the hand has the native renders' look: their backdrop, skin and nails, shown from the back", async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     await page.fill('#library-search', '5');
     await page.click('[data-library="5"]');
     const look = await page.evaluate(async () => (await window.studio).model.look);
@@ -407,7 +399,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test("My view sees the hand from behind as the signer does; the viewer's view from in front, mirrored", async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     await page.fill('#library-search', '5');
     await page.click('[data-library="5"]');
     // Where the thumb tip and the little fingertip fall on the screen, and
@@ -437,7 +429,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('picking a library handshape sets every control', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const start = await shot(page);
     await typeControl(page, 'middle.hook', 90);
     await page.click('#spread-all');
@@ -468,7 +460,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('compare: a library entry or a revision drawn over the hand, what differs listed and taken in one click', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const plain = await shot(page);
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
     const a = entries.find(e => (e.name || e.id).toLowerCase() === 'a');
@@ -526,7 +518,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('spell: a word played on the hand, scrubbed, its letter marked, a frame taken into the editor', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
     const lib = id => entries.find(e => e.id === id).handshape;
     const before = await page.evaluate(() => window.studio.then(s => s.values.slice()));
@@ -591,7 +583,7 @@ describe('handshape studio in the browser', () => {
   });
 
   test('save a sign, reload, find it, restore an older revision, restart and find it', async () => {
-    let page = await openStudio(browser.context, studio.url);
+    let page = await openStudio(env.browser.context, env.studio.url);
     for (const [name, value] of Object.entries(M_SHAPE)) await typeControl(page, name, value);
     await page.fill('#gloss', 'M-TEST');
     await page.fill('#notes', 'fingerspelled M');
@@ -603,7 +595,7 @@ describe('handshape studio in the browser', () => {
 
     // Reload: the page starts on open B; find the sign by gloss and open it.
     await page.reload();
-    page = await openStudio(browser.context, studio.url);
+    page = await openStudio(env.browser.context, env.studio.url);
     assert.equal(await controlValue(page, 'index.bend'), 0);
     await page.fill('#sign-search', 'm-te');
     await page.locator('#sign-results li', { hasText: 'M-TEST' }).getByRole('button', { name: 'Open' }).click();
@@ -646,7 +638,7 @@ describe('handshape studio in the browser', () => {
     // Export the lexicon as CSV and import it back through the page: every
     // sign (the seeded library ones and M-TEST with its three revisions) is
     // already there, so nothing is imported and the duplicates are listed.
-    page = await openStudio(browser.context, studio.url);
+    page = await openStudio(env.browser.context, env.studio.url);
     const count = async () => page.evaluate(async () => (await (await fetch('/api/health')).json()).signs);
     const before = await count();
     const revisions = await page.evaluate(async () =>
@@ -669,9 +661,9 @@ describe('handshape studio in the browser', () => {
     await page.close();
 
     // Restart the studio on the same lexicon file: the sign is still there.
-    await studio.stop();
-    studio = await startStudio(CLI, { db: studio.db, dir: studio.dir });
-    page = await openStudio(browser.context, studio.url);
+    await env.studio.stop();
+    env.studio = await startStudio(CLI, { db: env.studio.db, dir: env.studio.dir });
+    page = await openStudio(env.browser.context, env.studio.url);
     await page.fill('#sign-search', 'M-TEST');
     await page.waitForFunction(() => document.querySelectorAll('#sign-results li[data-sign]').length === 1);
     await page.locator(`#sign-results li[data-sign="${signId}"]`).getByRole('button', { name: 'Open' }).click();

@@ -6,10 +6,10 @@
 // clamped, turn the hand with the direction pickers, start from H, save a
 // sign with its orientation and open it again, and play J in the Spell box.
 import assert from 'node:assert/strict';
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { launchBrowser, openStudio, startStudio } from './browser.mjs';
-import { differingFraction, shot } from './page_helpers.mjs';
+import { openStudio } from './browser.mjs';
+import { differingFraction, shot, studioAndBrowser } from './page_helpers.mjs';
 
 const CLI = process.env.HANDSHAPE_CLI;
 if (!CLI) throw new Error('set HANDSHAPE_CLI to the built handshape binary');
@@ -47,18 +47,10 @@ async function rootIsTheModels(page) {
 }
 
 describe('the studio\'s wrist and forearm', () => {
-  let studio, browser;
-  before(async () => {
-    studio = await startStudio(CLI);
-    browser = await launchBrowser();
-  });
-  after(async () => {
-    await browser?.close();
-    await studio?.stop();
-  });
+  const env = studioAndBrowser(CLI);
 
   test('the group: pickers and three sliders, explained, the forearm drawn where the model puts it', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const group = page.locator('#wrist-controls');
     assert.match(await group.locator('legend').textContent(), /Wrist & forearm/);
     assert.equal(await group.locator('input[type=range]').count(), 3);
@@ -99,7 +91,7 @@ describe('the studio\'s wrist and forearm', () => {
   });
 
   test('the keyboard bends the wrist and the picture changes; undo brings it back; beyond the range it is clamped', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const plain = await shot(page);
     const start = await state(page);
     // Keyboard: focus Bend wrist and press End (its maximum, 80°), then a step back.
@@ -156,7 +148,7 @@ describe('the studio\'s wrist and forearm', () => {
   });
 
   test('the pickers turn the hand; a parallel pick turns the other direction with it; the keyboard picks too', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     const plain = await shot(page);
     const start = await state(page);
     await page.selectOption('#ori-fingers', 'left');
@@ -191,7 +183,7 @@ describe('the studio\'s wrist and forearm', () => {
   });
 
   test('library H opens with its orientation, mirrored for the left hand; a saved orientation reopens', async () => {
-    let page = await openStudio(browser.context, studio.url);
+    let page = await openStudio(env.browser.context, env.studio.url);
     const entries = await page.evaluate(async () => (await (await fetch('/api/library')).json()).entries);
     const h = entries.find(e => e.id === 'h');
     assert.ok(h && h.handshape.orientation, 'the library has H with an orientation');
@@ -232,7 +224,7 @@ describe('the studio\'s wrist and forearm', () => {
     const stored = await page.evaluate(async id => (await (await fetch(`/api/signs/${id}`)).json()).dominant, id);
     assert.deepEqual(stored.orientation, { ...h.handshape.orientation, wrist_flexion: 20, wrist_deviation: 0, forearm_rotation: -35 });
     await page.reload();
-    page = await openStudio(browser.context, studio.url);
+    page = await openStudio(env.browser.context, env.studio.url);
     assert.equal(await page.inputValue('#ori-fingers'), 'up', 'a reload starts in the citation form');
     await page.fill('#sign-search', 'WRIST-TEST');
     await page.locator(`#sign-results li[data-sign="${id}"]`).getByRole('button', { name: 'Open' }).click();
@@ -269,7 +261,7 @@ describe('the studio\'s wrist and forearm', () => {
   });
 
   test('J in the Spell box moves the hand: the wrist travels and the forearm turns over time', async () => {
-    const page = await openStudio(browser.context, studio.url);
+    const page = await openStudio(env.browser.context, env.studio.url);
     await page.fill('#spell-text', 'j');
     await page.fill('#spell-rate', '1');
     await page.evaluate(async () => { window.studioNow = await window.studio; });

@@ -58,23 +58,42 @@ TEST(CliStudio, ATakenPortIsAnError) {
   EXPECT_NE(usage.err.find("70000"), std::string::npos) << usage.err;
 }
 
+// `handshape studio ARGS` started through a shell whose pid, printed first,
+// is the studio's (`exec`), its standard error sent to `stderr_to`; the
+// first line the studio prints is its banner. A field left empty or zero
+// means that step failed.
+struct StudioProcess {
+  FILE* out = nullptr;
+  int pid = 0;
+  std::string banner;
+};
+StudioProcess launchStudio(const std::string& args, const std::string& stderr_to) {
+  StudioProcess p;
+  const std::string command = "echo $$; exec " + kCli + " studio " + args + " 2>" + stderr_to;
+  p.out = ::popen(command.c_str(), "r");
+  if (p.out == nullptr) return p;
+  char line[4096];
+  if (std::fgets(line, sizeof line, p.out) == nullptr) return p;
+  p.pid = std::atoi(line);
+  if (std::fgets(line, sizeof line, p.out) != nullptr) p.banner = line;
+  return p;
+}
+
 // Bound beyond loopback, the studio warns (plain HTTP; no admin yet) and
 // requires sign-in: accounts replace the access token (docs/studio.md,
 // "Security").
 TEST(CliStudio, BeyondLoopbackItWarnsAndRequiresSignIn) {
   testing::TempDir dir;
-  // `exec` makes the shell's pid, printed first, the studio's.
-  const std::string command = "echo $$; exec " + kCli + " studio --host 0.0.0.0 --port 0 " +
-                              "--no-seed --db " + shellQuote(dir.file("a.sqlite")) + " 2>" +
-                              shellQuote(dir.file("err"));
-  FILE* out = ::popen(command.c_str(), "r");
-  ASSERT_NE(out, nullptr);
+  const StudioProcess studio =
+      launchStudio("--host 0.0.0.0 --port 0 --no-seed --db " + shellQuote(dir.file("a.sqlite")),
+                   shellQuote(dir.file("err")));
+  ASSERT_NE(studio.out, nullptr);
+  ASSERT_GT(studio.pid, 0);
+  ASSERT_FALSE(studio.banner.empty()) << "the studio printed nothing";
+  FILE* out = studio.out;
+  const std::string& banner = studio.banner;
   char line[4096];
-  ASSERT_NE(std::fgets(line, sizeof line, out), nullptr);
-  const int pid = std::atoi(line);
-  ASSERT_NE(std::fgets(line, sizeof line, out), nullptr) << "the studio printed nothing";
-  const std::string banner = line;
-  ::kill(pid, SIGTERM);
+  ::kill(studio.pid, SIGTERM);
   EXPECT_NE(banner.find("listening on 0.0.0.0:"), std::string::npos) << banner;
   EXPECT_NE(banner.find("sign-in required"), std::string::npos) << banner;
   EXPECT_EQ(banner.find("?token="), std::string::npos) << banner;
@@ -94,15 +113,15 @@ TEST(CliStudio, BeyondLoopbackItWarnsAndRequiresSignIn) {
 // movements (docs/animation.md, "J and Z"; docs/studio.md, "Spell").
 TEST(CliStudio, SpelledFramesCarryTheOrientationAndThePath) {
   testing::TempDir dir;
-  const std::string command = "echo $$; exec " + kCli + " studio --port 0 --no-seed --db " +
-                              shellQuote(dir.file("a.sqlite")) + " 2>/dev/null";
-  FILE* out = ::popen(command.c_str(), "r");
-  ASSERT_NE(out, nullptr);
+  const StudioProcess studio =
+      launchStudio("--port 0 --no-seed --db " + shellQuote(dir.file("a.sqlite")), "/dev/null");
+  ASSERT_NE(studio.out, nullptr);
+  ASSERT_GT(studio.pid, 0);
+  ASSERT_FALSE(studio.banner.empty()) << "the studio printed nothing";
+  FILE* out = studio.out;
+  const std::string& banner = studio.banner;
+  const int pid = studio.pid;
   char line[4096];
-  ASSERT_NE(std::fgets(line, sizeof line, out), nullptr);
-  const int pid = std::atoi(line);
-  ASSERT_NE(std::fgets(line, sizeof line, out), nullptr) << "the studio printed nothing";
-  const std::string banner = line;
   const std::size_t at = banner.find("127.0.0.1:");
   ASSERT_NE(at, std::string::npos) << banner;
   const int port = std::atoi(banner.c_str() + at + 10);

@@ -28,24 +28,14 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-import { mediaPipePage, openMediaPipePage, serveMediaPipe } from './mediapipe_page.mjs';
+import { mediaPipePage, mediaPipeVersion, openMediaPipePage, parseCheckArgs, serveMediaPipe } from './mediapipe_page.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '..', '..');
 
 function parseArgs(argv) {
-  const a = { size: 512, chromium: '/usr/bin/chromium', report: '', shapes: '' };
-  for (let i = 2; i < argv.length; i += 2) {
-    const k = argv[i].replace(/^--/, ''), v = argv[i + 1];
-    if (v === undefined) throw new Error(`missing value for ${argv[i]}`);
-    a[k] = k === 'size' ? Number(v) : v;
-  }
-  for (const k of ['cli', 'out'])
-    if (!a[k]) throw new Error(`--${k} is required`);
-  return a;
+  return parseCheckArgs(argv, { shapes: '' });
 }
 
-const kMediaPipe = path.join(root, 'node_modules', '@mediapipe', 'hands');
 const kFinger = ['index', 'middle', 'ring', 'pinky'];
 const kGoalDetectedShare = 0.9;
 const kGoalMedianError = 0.15;
@@ -261,7 +251,7 @@ async function main() {
     summary.fingersCompared += a.length;
     summary.fingersAgree += a.filter((v, i) => v === b[i]).length;
   }
-  const mpVersion = JSON.parse(fs.readFileSync(path.join(kMediaPipe, 'package.json'), 'utf8')).version;
+  const mpVersion = mediaPipeVersion();
   const report = formatReport(rows, summary,
                               { size: args.size, mediapipe: mpVersion, browser: browserVersion,
                                 seconds: (Date.now() - started) / 1000 });

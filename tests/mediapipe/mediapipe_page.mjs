@@ -9,8 +9,26 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-export const kRoot = path.resolve(here, '..', '..');
-const kMediaPipe = path.join(kRoot, 'node_modules', '@mediapipe', 'hands');
+const kMediaPipe = path.join(here, '..', '..', 'node_modules', '@mediapipe', 'hands');
+
+/// The version of @mediapipe/hands the checks run, for their reports.
+export function mediaPipeVersion() {
+  return JSON.parse(fs.readFileSync(path.join(kMediaPipe, 'package.json'), 'utf8')).version;
+}
+
+/// The checks' command line: `--name value` pairs over `defaults` (--size is
+/// a number), with --cli and --out required (Chromium: Debian's).
+export function parseCheckArgs(argv, defaults) {
+  const a = { size: 512, chromium: '/usr/bin/chromium', report: '', ...defaults };
+  for (let i = 2; i < argv.length; i += 2) {
+    const k = argv[i].replace(/^--/, ''), v = argv[i + 1];
+    if (v === undefined) throw new Error(`missing value for ${argv[i]}`);
+    a[k] = k === 'size' ? Number(v) : v;
+  }
+  for (const k of ['cli', 'out'])
+    if (!a[k]) throw new Error(`--${k} is required`);
+  return a;
+}
 
 // The page's common part: setup() starts MediaPipe Hands on one hand,
 // sendAndWait(image) gives its results for an image, blank() an empty frame.

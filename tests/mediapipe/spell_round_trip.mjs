@@ -43,13 +43,11 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { promisify } from 'node:util';
 
-import { mediaPipePage, openMediaPipePage, serveMediaPipe } from './mediapipe_page.mjs';
+import { mediaPipePage, mediaPipeVersion, openMediaPipePage, parseCheckArgs, serveMediaPipe } from './mediapipe_page.mjs';
 
 const execFileAsync = promisify(execFile);
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '..', '..');
-const kMediaPipe = path.join(root, 'node_modules', '@mediapipe', 'hands');
 
 // The test's run: the first words of words.txt (the pangram, 26 letters in
 // 32), about two minutes on a 2-core machine (124 s, docs/animation.md).
@@ -73,16 +71,7 @@ const kKnownConfusions = [
 ];
 
 function parseArgs(argv) {
-  const a = { size: 512, chromium: '/usr/bin/chromium', report: '', words: 'subset', reuse: '',
-              list: path.join(here, 'words.txt') };
-  for (let i = 2; i < argv.length; i += 2) {
-    const k = argv[i].replace(/^--/, ''), v = argv[i + 1];
-    if (v === undefined) throw new Error(`missing value for ${argv[i]}`);
-    a[k] = k === 'size' ? Number(v) : v;
-  }
-  for (const k of ['cli', 'out'])
-    if (!a[k]) throw new Error(`--${k} is required`);
-  return a;
+  return parseCheckArgs(argv, { words: 'subset', reuse: '', list: path.join(here, 'words.txt') });
 }
 
 function readWords(args) {
@@ -272,7 +261,7 @@ async function main() {
   if (words.length === 0) throw new Error('no words to spell');
   const lib = loadLibrary(args.cli);
   const idCache = new Map();
-  const mpVersion = JSON.parse(fs.readFileSync(path.join(kMediaPipe, 'package.json'), 'utf8')).version;
+  const mpVersion = mediaPipeVersion();
   const cpu = os.cpus()[0]?.model ?? 'unknown CPU';
 
   // Rendering runs one word ahead of MediaPipe.

@@ -9,6 +9,7 @@
 #include "handshape/controls/orientation.h"
 #include "handshape/fitting/fitter.h"
 #include "handshape/fitting/nearest_handshape.h"
+#include "handshape/fitting/observations.h"
 #include "handshape/formats/pose_format.h"
 #include "handshape/kinematics/forward_kinematics.h"
 #include "handshape/library/handshape_library.h"
@@ -404,26 +405,8 @@ TEST(Fitter, RealPoseFilesGiveWristAnglesWithinTheAnatomicalRanges) {
       const Result<ImageHandScale> scale = imageHandScale(hand.value(), palm_mm);
       ASSERT_TRUE(scale.ok());
       const LandmarkSequence mm = scaledToWorldMetres(hand.value(), scale.value().mm_per_unit);
-      std::vector<ObservedLandmarks> with, without;
-      for (const LandmarkFrame& f : mm.frames) {
-        ObservedLandmarks o;
-        for (std::size_t i = 0; i < kLandmarkCount; ++i) {
-          o.weights[i] = f.present[i] ? f.confidence[i] : 0.0;
-          o.positions_mm[i] = f.present[i] ? Vec3(1000.0 * f.points[i]) : Vec3::Zero();
-        }
-        without.push_back(o);
-        if (f.arm) {
-          ObservedArm arm;
-          arm.elbow.position_mm = 1000.0 * f.arm->elbow.position;
-          arm.elbow.weight = f.arm->elbow.confidence;
-          arm.shoulder.position_mm = 1000.0 * f.arm->shoulder.position;
-          arm.shoulder.weight = f.arm->shoulder.confidence;
-          arm.other_shoulder.position_mm = 1000.0 * f.arm->other_shoulder.position;
-          arm.other_shoulder.weight = f.arm->other_shoulder.confidence;
-          o.arm = arm;
-        }
-        with.push_back(o);
-      }
+      const std::vector<ObservedLandmarks> with = observedLandmarks(mm, true);
+      const std::vector<ObservedLandmarks> without = observedLandmarks(mm, false);
       FitOptions options = FitOptions::mediaPipe();
       options.side = Side::Right;
       const Fitter fitter(model(), options);

@@ -10,6 +10,7 @@
 #include "handshape/core/file_io.h"
 #include "handshape/fitting/fitter.h"
 #include "handshape/fitting/nearest_handshape.h"
+#include "handshape/fitting/observations.h"
 #include "handshape/formats/json_text.h"
 #include "handshape/formats/landmarks.h"
 #include "handshape/library/handshape_library.h"
@@ -61,33 +62,6 @@ PoseFile someFrames(const PoseFile& file, std::size_t first, std::size_t count) 
   return out;
 }
 
-// As `handshape fit` does (apps/handshape/fit_commands.cpp): millimetres,
-// weights from the confidences, the arm points.
-std::vector<ObservedLandmarks> observations(const LandmarkSequence& sequence) {
-  std::vector<ObservedLandmarks> out;
-  for (const LandmarkFrame& f : sequence.frames) {
-    ObservedLandmarks o;
-    for (std::size_t i = 0; i < kLandmarkCount; ++i) {
-      o.weights[i] = f.present[i] ? f.confidence[i] : 0.0;
-      o.positions_mm[i] = f.present[i] ? Vec3(1000.0 * f.points[i]) : Vec3::Zero();
-    }
-    if (f.arm && f.arm->any()) {
-      ObservedArm arm;
-      for (const auto& [from, to] :
-           {std::pair<const ArmPoint*, ObservedArmPoint*>{&f.arm->elbow, &arm.elbow},
-            {&f.arm->shoulder, &arm.shoulder},
-            {&f.arm->other_shoulder, &arm.other_shoulder}}) {
-        if (!from->present()) continue;
-        to->position_mm = 1000.0 * from->position;
-        to->weight = from->confidence;
-      }
-      o.arm = arm;
-    }
-    out.push_back(o);
-  }
-  return out;
-}
-
 struct HandFits {
   std::vector<HandFit> fits;
   std::vector<std::string> nearest;
@@ -106,7 +80,7 @@ HandFits fitHand(const LandmarkSequence& hand, Side side) {
   const Fitter fitter(model, options);
   HandFits out;
   out.fits =
-      fitSequence(fitter, observations(scaledToWorldMetres(hand, scale.value().mm_per_unit)));
+      fitSequence(fitter, observedLandmarks(scaledToWorldMetres(hand, scale.value().mm_per_unit)));
   std::vector<NamedHandshape> shapes;
   for (const LibraryEntry& e : HandshapeLibrary::builtin().entries())
     shapes.emplace_back(e.displayName(), e.handshape.controls);

@@ -51,6 +51,14 @@ class TestStorage {
   int files_ = 0;
 };
 
+/// A test run once per backend (INSTANTIATE_TEST_SUITE_P over the backends):
+/// its backend and fresh storage on it.
+class BackendTest : public ::testing::TestWithParam<TestBackend> {
+ protected:
+  TestBackend backend() const { return GetParam(); }
+  TestStorage storage{GetParam()};
+};
+
 /// Raw SQL on a lexicon's location, as another program would have it. One
 /// connection for its lifetime (so a test can hold a transaction open).
 class RawDb {

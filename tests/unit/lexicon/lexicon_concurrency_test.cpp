@@ -18,11 +18,7 @@ using testing::RawDb;
 using testing::TestBackend;
 using testing::TestStorage;
 
-class LexiconConcurrency : public ::testing::TestWithParam<TestBackend> {
- protected:
-  TestBackend backend() const { return GetParam(); }
-  TestStorage storage{GetParam()};
-};
+class LexiconConcurrency : public testing::BackendTest {};
 using LexiconAtomicity = LexiconConcurrency;
 
 SignContent sign(const std::string& gloss) {

@@ -22,11 +22,7 @@ using testing::RawDb;
 using testing::TestBackend;
 using testing::TestStorage;
 
-class LexiconNotation : public ::testing::TestWithParam<TestBackend> {
- protected:
-  TestBackend backend() const { return GetParam(); }
-  TestStorage storage{GetParam()};
-};
+class LexiconNotation : public testing::BackendTest {};
 
 Lexicon openLexicon(const std::string& path) {
   LexiconResult<Lexicon> l = Lexicon::open({.path = path});

@@ -62,11 +62,7 @@ HandshapeControls fist() {
 }
 
 // Every test gets fresh storage of the backend it is instantiated for.
-class LexiconBackendTest : public ::testing::TestWithParam<TestBackend> {
- protected:
-  TestBackend backend() const { return GetParam(); }
-  TestStorage storage{GetParam()};
-};
+class LexiconBackendTest : public testing::BackendTest {};
 
 using LexiconMigrations = LexiconBackendTest;
 using LexiconSchema = LexiconBackendTest;
